@@ -1,0 +1,50 @@
+// Throughput of the stages that exist so far, on inputs sized like real dialogue.
+#include <benchmark/benchmark.h>
+
+#include <string>
+#include <vector>
+
+#include "rovis/deform/blendshape.hpp"
+#include "rovis/phonology/letter_classes.hpp"
+#include "rovis/text/normalize.hpp"
+#include "rovis/tracks/track.hpp"
+
+namespace {
+
+std::string dialogue(std::size_t sentences) {
+  std::string text;
+  for (std::size_t i = 0; i < sentences; ++i) text += "Bună ziua! Ce mai faci? Azi a plouat, şi apoi a fost soare.\n";
+  return text;
+}
+
+void BM_NormalizeAndClassify(benchmark::State& state) {
+  const std::string text = dialogue(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(rovis::classify_letters(rovis::normalize_text(text)));
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(text.size()));
+}
+BENCHMARK(BM_NormalizeAndClassify)->Arg(1)->Arg(100);
+
+// 40 channels, one occurrence every 80 ms each, one minute at 60 fps.
+void BM_SampleTracks(benchmark::State& state) {
+  std::vector<rovis::Track> tracks(40);
+  for (std::size_t c = 0; c < tracks.size(); ++c) {
+    tracks[c].channel = "channel." + std::to_string(c);
+    for (double t = 0.0; t < 60.0; t += 0.08 * 40)
+      tracks[c].occurrences.push_back({rovis::Seconds{t}, rovis::Seconds{t + 0.08}, rovis::Seconds{t + 0.11},
+                                       rovis::Seconds{t + 0.25}, 0.8, 1.0, 1.0});
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(rovis::sample_tracks(tracks, 60.0, rovis::Seconds{60.0}));
+}
+BENCHMARK(BM_SampleTracks)->Unit(benchmark::kMillisecond);
+
+// 20k vertices (the bundled head's size) and 40 shape keys.
+void BM_BlendShapes(benchmark::State& state) {
+  const std::size_t vertices = 20000;
+  const std::vector<glm::vec3> basis(vertices, glm::vec3(0.0f));
+  const std::vector<std::vector<glm::vec3>> targets(40, std::vector<glm::vec3>(vertices, glm::vec3(0.001f)));
+  const std::vector<float> weights(40, 0.1f);
+  for (auto _ : state) benchmark::DoNotOptimize(rovis::blend_shapes(basis, targets, weights));
+}
+BENCHMARK(BM_BlendShapes)->Unit(benchmark::kMillisecond);
+
+}  // namespace

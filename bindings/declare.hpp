@@ -1,0 +1,9 @@
+#pragma once
+#include <pybind11/pybind11.h>
+
+namespace rovis::bindings {
+void declare_errors(pybind11::module_& m);  // rovis.Error, rovis.InputError, rovis.DataError
+void declare_text(pybind11::module_& m);    // normalize_text, classify_letters
+void declare_tracks(pybind11::module_& m);  // Occurrence, dominance, Track, sample_tracks
+void declare_deform(pybind11::module_& m);  // blend_shapes
+}  // namespace rovis::bindings

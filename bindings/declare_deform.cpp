@@ -1,0 +1,57 @@
+#include <pybind11/numpy.h>
+
+#include <string>
+#include <vector>
+
+#include "declare.hpp"
+#include "rovis/deform/blendshape.hpp"
+
+namespace py = pybind11;
+
+namespace rovis::bindings {
+namespace {
+using FloatArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
+
+// `expected` lists the extents; -1 accepts any extent.
+void require_shape(const FloatArray& a, const char* name, std::initializer_list<py::ssize_t> expected) {
+  bool ok = a.ndim() == static_cast<py::ssize_t>(expected.size());
+  std::string wanted;
+  py::ssize_t axis = 0;
+  for (py::ssize_t extent : expected) {
+    if (ok && extent >= 0 && a.shape(axis) != extent) ok = false;
+    if (axis > 0) wanted += ", ";
+    wanted += extent < 0 ? std::string("any") : std::to_string(extent);
+    ++axis;
+  }
+  if (!ok) throw py::value_error(std::string(name) + " must have shape (" + wanted + ")");
+}
+}  // namespace
+
+void declare_deform(py::module_& m) {
+  m.def(
+      "blend_shapes",
+      [](FloatArray basis, FloatArray targets, FloatArray weights) {
+        require_shape(basis, "basis", {-1, 3});
+        require_shape(targets, "targets", {-1, basis.shape(0), 3});
+        require_shape(weights, "weights", {targets.shape(0)});
+        const auto n = static_cast<std::size_t>(basis.shape(0));
+        const auto* b = reinterpret_cast<const glm::vec3*>(basis.data());
+        std::vector<std::vector<glm::vec3>> shapes(static_cast<std::size_t>(targets.shape(0)));
+        for (std::size_t k = 0; k < shapes.size(); ++k) {
+          const auto* t = reinterpret_cast<const glm::vec3*>(targets.data()) + k * n;
+          shapes[k].assign(t, t + n);
+        }
+        std::vector<glm::vec3> result;
+        {
+          py::gil_scoped_release release;
+          result = blend_shapes({b, n}, shapes, {weights.data(), static_cast<std::size_t>(weights.shape(0))});
+        }
+        FloatArray out({static_cast<py::ssize_t>(n), py::ssize_t{3}});
+        std::copy_n(reinterpret_cast<const float*>(result.data()), n * 3, out.mutable_data());
+        return out;
+      },
+      py::arg("basis"), py::arg("targets"), py::arg("weights"),
+      "Eq. 4: basis + sum_k weights[k] * (targets[k] - basis). basis (n, 3), targets (k, n, 3), weights (k,).");
+}
+
+}  // namespace rovis::bindings

@@ -1,0 +1,37 @@
+# One static library per stage of the data flow (see README.md). Each links only the stages it
+# reads from, so the linker keeps the dependency graph honest:
+#   core <- text <- phonology <- io
+#   core <- coarticulation <- tracks <- io
+#   core <- deform (GLM)
+function(rovis_stage_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LINKS;PRIVATE_LINKS" ${ARGN})
+  add_library(rovis_${name} STATIC ${ARG_SOURCES})
+  add_library(rovis::${name} ALIAS rovis_${name})
+  target_include_directories(rovis_${name} PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
+  target_compile_features(rovis_${name} PUBLIC cxx_std_20)
+  target_link_libraries(rovis_${name} PUBLIC ${ARG_LINKS} PRIVATE ${ARG_PRIVATE_LINKS})
+  rovis_set_warnings(rovis_${name})
+endfunction()
+
+rovis_stage_library(core SOURCES src/core/error.cpp src/core/tsv.cpp src/core/version.cpp
+  PRIVATE_LINKS utf8proc::utf8proc)
+target_compile_definitions(rovis_core PRIVATE ROVIS_VERSION_STRING="${PROJECT_VERSION}")
+file(GLOB ROVIS_DATA_FILES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/data/*.tsv")
+rovis_embed_data(TARGET rovis_core FILES ${ROVIS_DATA_FILES})
+
+rovis_stage_library(text SOURCES src/text/normalize.cpp
+  LINKS rovis::core PRIVATE_LINKS utf8proc::utf8proc)
+rovis_stage_library(phonology SOURCES src/phonology/letter_classes.cpp
+  LINKS rovis::text PRIVATE_LINKS utf8proc::utf8proc)
+rovis_stage_library(coarticulation SOURCES src/coarticulation/dominance.cpp LINKS rovis::core)
+rovis_stage_library(tracks SOURCES src/tracks/track.cpp LINKS rovis::coarticulation)
+rovis_stage_library(deform SOURCES src/deform/blendshape.cpp LINKS rovis::core glm::glm)
+rovis_stage_library(io SOURCES src/io/json_export.cpp
+  LINKS rovis::tracks rovis::phonology PRIVATE_LINKS nlohmann_json::nlohmann_json)
+
+if(ROVIS_BUILD_CLI)
+  add_executable(rovis_cli cli/main.cpp)
+  set_target_properties(rovis_cli PROPERTIES OUTPUT_NAME rovis)
+  target_link_libraries(rovis_cli PRIVATE rovis::io)
+  rovis_set_warnings(rovis_cli)
+endif()

@@ -1,0 +1,17 @@
+#pragma once
+// Exporters: sampled tracks and letters as JSON for tools outside Blender.
+#include <span>
+#include <string>
+
+#include "rovis/phonology/letter_classes.hpp"
+#include "rovis/tracks/track.hpp"
+
+namespace rovis {
+
+// {"fps": 30, "frames": N, "channels": {"name": [w0, w1, ...], ...}}
+std::string tracks_to_json(const SampledTracks& tracks);
+
+// [{"letter": "ă", "class": "vowel", "begin": 0, "end": 1}, ...], spans in characters.
+std::string letters_to_json(std::span<const Letter> letters);
+
+}  // namespace rovis

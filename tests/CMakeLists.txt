@@ -1,0 +1,49 @@
+# The test lanes, as ctest labels (README.md, "Test lanes"):
+#   cpp              GoogleTest, one binary per stage, linked to that stage only
+#   python           pytest on the bindings and the add-on's bpy-free logic, Debian's Python
+#   blender          the add-on's tests inside Debian's Blender 3.4, installed from the zip
+#   blender5         the same inside Blender 5.2 (Debian sid chroot), installed as an extension
+#   blender-official the same inside PyPI's official bpy build, installed as an extension
+include(GoogleTest)
+
+foreach(stage core text phonology coarticulation tracks deform io)
+  add_executable(${stage}_test cpp/${stage}_test.cpp)
+  target_link_libraries(${stage}_test PRIVATE rovis::${stage} GTest::gtest_main)
+  rovis_set_warnings(${stage}_test)
+  gtest_discover_tests(${stage}_test TEST_PREFIX "cpp." PROPERTIES LABELS cpp DISCOVERY_TIMEOUT 60)
+endforeach()
+target_link_libraries(io_test PRIVATE nlohmann_json::nlohmann_json)
+
+set(pytest ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider)
+foreach(file python/test_bindings.py addon/test_logic.py)
+  get_filename_component(name "${file}" NAME_WE)
+  add_test(NAME python.${name} COMMAND ${pytest} "${CMAKE_CURRENT_SOURCE_DIR}/${file}")
+  set_tests_properties(python.${name} PROPERTIES LABELS python
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${PROJECT_SOURCE_DIR}/blender_addon")
+endforeach()
+
+# Every Blender lane runs the same add-on tests through the same harness, and proves the
+# harness once per lane: a deliberately failing test must turn the run red (expect_failure.py
+# checks both the non-zero exit and that the failure was that assertion, inside Blender).
+set(addon_tests "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_addon.py")
+set(failing_test "${CMAKE_CURRENT_SOURCE_DIR}/blender/selfcheck/test_deliberate_failure.py")
+set(expect_failure ${Python_EXECUTABLE} "${CMAKE_CURRENT_SOURCE_DIR}/blender/expect_failure.py" --)
+
+function(rovis_blender_lane label)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "COMMAND" ${ARGN})
+  add_test(NAME ${label}.addon COMMAND ${ARG_COMMAND} "${addon_tests}")
+  add_test(NAME ${label}.harness-fails-on-assertion COMMAND ${expect_failure} ${ARG_COMMAND} "${failing_test}")
+  set_tests_properties(${label}.addon ${label}.harness-fails-on-assertion PROPERTIES
+    LABELS ${label} TIMEOUT ${ARG_TIMEOUT} RUN_SERIAL TRUE)
+endfunction()
+
+find_program(ROVIS_BLENDER blender DOC "Blender 3.4 for the blender lane")
+if(ROVIS_BLENDER)
+  rovis_blender_lane(blender TIMEOUT 300 COMMAND ${Python_EXECUTABLE}
+    "${CMAKE_CURRENT_SOURCE_DIR}/blender/run_lane.py" --blender "${ROVIS_BLENDER}"
+    --zip "${ROVIS_ADDON_ZIP}" --install addon)
+else()
+  message(WARNING "blender not found: the blender lane is not registered (run scripts/bootstrap)")
+endif()
+rovis_blender_lane(blender5 TIMEOUT 2400 COMMAND "${PROJECT_SOURCE_DIR}/scripts/lane-blender5")
+rovis_blender_lane(blender-official TIMEOUT 1800 COMMAND "${PROJECT_SOURCE_DIR}/scripts/lane-blender-official")

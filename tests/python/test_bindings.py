@@ -1,0 +1,63 @@
+"""The `rovis` package as a Python user sees it: names, errors, arrays."""
+import json
+
+import numpy as np
+import pytest
+
+import rovis
+
+
+def test_package_reexports_its_whole_api():
+    for name in rovis.__all__:
+        assert hasattr(rovis, name), name
+    assert rovis.__version__.count(".") == 2
+
+
+def test_input_error_is_a_value_error_with_a_position():
+    with pytest.raises(rovis.InputError) as caught:
+        # bytes reach the decoder as they are, as text read from a file in binary would.
+        rovis.normalize_text(b"ab\n\xff")
+    error = caught.value
+    assert isinstance(error, ValueError) and isinstance(error, rovis.Error)
+    assert (error.line, error.column, error.byte) == (2, 1, 3)
+    assert "byte 3" in str(error)
+
+
+def test_normalize_text_composes_and_keeps_spans():
+    text = rovis.normalize_text("Ma\u0306r şi")
+    assert text.text == "Măr și"
+    assert (text.units[1].char, text.units[1].begin, text.units[1].end) == ("ă", 1, 3)
+
+
+def test_classify_letters_and_json_agree():
+    letters = rovis.classify_letters("Ță 1")
+    assert [l.letter_class for l in letters] == ["consonant", "vowel", "other", "other"]
+    doc = json.loads(rovis.letters_to_json("Ță 1"))
+    assert [d["letter"] for d in doc] == ["ț", "ă", " ", "1"]
+
+
+def test_occurrence_rejects_knots_out_of_order():
+    with pytest.raises(rovis.Error):
+        rovis.Occurrence(0.3, 0.2, 0.4, 0.5)
+
+
+def test_sample_tracks_returns_frames_by_channels():
+    track = rovis.Track("viseme.m", [rovis.Occurrence(0.0, 0.05, 0.1, 0.2, alpha=0.9)])
+    channels, weights = rovis.sample_tracks([track], fps=25.0, duration=0.2)
+    assert channels == ["viseme.m"]
+    assert weights.shape == (6, 1) and weights.dtype == np.float32
+    assert weights[2, 0] == pytest.approx(0.9)
+    assert weights[5, 0] == pytest.approx(0.0, abs=1e-6)
+    assert rovis.dominance(track.occurrences[0], 0.07) == pytest.approx(0.9)
+
+
+def test_blend_shapes_matches_equation_4():
+    basis = np.zeros((3, 3), dtype=np.float32)
+    targets = np.stack([np.ones((3, 3)), np.eye(3)]).astype(np.float64)  # float64 is cast
+    result = rovis.blend_shapes(basis, targets, [0.5, 1.0])
+    np.testing.assert_allclose(result, 0.5 + np.eye(3))
+
+
+def test_blend_shapes_names_the_bad_argument():
+    with pytest.raises(ValueError, match="targets must have shape"):
+        rovis.blend_shapes(np.zeros((3, 3)), np.zeros((1, 4, 3)), [1.0])
