@@ -21,6 +21,10 @@ foreach(file python/test_bindings.py addon/test_logic.py)
   set_tests_properties(python.${name} PROPERTIES LABELS python
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${PROJECT_SOURCE_DIR}/blender_addon")
 endforeach()
+add_test(NAME python.example_describe_text
+  COMMAND ${Python_EXECUTABLE} "${PROJECT_SOURCE_DIR}/examples/describe_text.py" "Bună ziua, țară!")
+set_tests_properties(python.example_describe_text PROPERTIES LABELS python
+  ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python" PASS_REGULAR_EXPRESSION "viseme.a at 25 fps: 0.00 ")
 
 # Every Blender lane runs the same add-on tests through the same harness, and proves the
 # harness once per lane: a deliberately failing test must turn the run red (expect_failure.py

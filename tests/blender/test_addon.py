@@ -11,9 +11,14 @@ def test_installed_copy_is_used_not_the_source_tree(addon):
 
 
 def test_native_core_loads_for_this_blenders_python(addon):
+    import addon_utils
+
     core = addon.native.require_core()
     assert core.__file__.startswith(os.path.dirname(addon.__file__))
-    assert core.__version__ == ".".join(str(n) for n in addon.bl_info["version"])
+    # module_bl_info reads bl_info for an add-on and blender_manifest.toml for an extension:
+    # the version number must be the same through both doors.
+    version = addon_utils.module_bl_info(addon)["version"]
+    assert core.__version__ == ".".join(str(n) for n in version)
 
 
 def test_core_normalizes_romanian_text_inside_blender(addon):
