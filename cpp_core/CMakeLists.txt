@@ -19,9 +19,9 @@ target_compile_definitions(rovis_core PRIVATE ROVIS_VERSION_STRING="${PROJECT_VE
 file(GLOB ROVIS_DATA_FILES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/data/*.tsv")
 rovis_embed_data(TARGET rovis_core FILES ${ROVIS_DATA_FILES})
 
-rovis_stage_library(text SOURCES src/text/normalize.cpp
+rovis_stage_library(text SOURCES src/text/normalize.cpp src/text/markup.cpp src/text/numbers.cpp
   LINKS rovis::core PRIVATE_LINKS utf8proc::utf8proc)
-rovis_stage_library(phonology SOURCES src/phonology/letter_classes.cpp
+rovis_stage_library(phonology SOURCES src/phonology/letter_classes.cpp src/phonology/phonemize.cpp
   LINKS rovis::text PRIVATE_LINKS utf8proc::utf8proc)
 rovis_stage_library(coarticulation SOURCES src/coarticulation/dominance.cpp LINKS rovis::core)
 rovis_stage_library(tracks SOURCES src/tracks/track.cpp LINKS rovis::coarticulation)

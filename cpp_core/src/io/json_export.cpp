@@ -27,4 +27,45 @@ std::string letters_to_json(std::span<const Letter> letters) {
   return doc.dump();
 }
 
+std::string utterance_to_json(const Utterance& u) {
+  using nlohmann::ordered_json;
+  auto span = [](const Span& s) { return ordered_json::array({s.begin, s.end}); };
+  ordered_json words = ordered_json::array();
+  for (const auto& w : u.words) {
+    ordered_json phonemes = ordered_json::array();
+    for (std::uint32_t p = w.phonemes_begin; p < w.phonemes_end; ++p) {
+      const Phoneme& ph = u.phonemes[p];
+      ordered_json j{{"ipa", std::string(ph.ipa)}, {"class", std::string(to_string(ph.phoneme_class))},
+                     {"syllable", ph.syllable - w.syllables_begin}, {"span", span(ph.source)}};
+      if (ph.stressed) j["stressed"] = true;
+      phonemes.push_back(std::move(j));
+    }
+    ordered_json syllables = ordered_json::array();
+    for (std::uint32_t s = w.syllables_begin; s < w.syllables_end; ++s)
+      syllables.push_back(to_utf8(u.syllable_letters(u.syllables[s])));
+    words.push_back({{"text", to_utf8(u.script.word(u.script.tokens[w.token]))},
+                     {"span", span(w.source)},
+                     {"syllables", std::move(syllables)},
+                     {"phonemes", std::move(phonemes)}});
+  }
+  ordered_json events = ordered_json::array();
+  for (const auto& t : u.script.tokens) {
+    if (t.kind == TokenKind::Word) continue;
+    ordered_json e{{"kind", std::string(to_string(t.kind))}, {"span", span(t.source)}};
+    if (t.kind == TokenKind::Pause) {
+      e["seconds"] = t.value;
+      e["cue"] = std::string(to_string(t.cue));
+    } else {
+      e["emotion"] = std::string(to_string(t.emotion));
+      if (t.kind == TokenKind::EmotionStart) e["intensity"] = t.value;
+    }
+    events.push_back(std::move(e));
+  }
+  ordered_json diagnostics = ordered_json::array();
+  for (const auto& d : u.script.diagnostics)
+    diagnostics.push_back({{"message", d.message}, {"line", d.where.line}, {"column", d.where.column}});
+  const ordered_json doc{{"words", std::move(words)}, {"events", std::move(events)}, {"diagnostics", std::move(diagnostics)}};
+  return doc.dump();
+}
+
 }  // namespace rovis

@@ -21,8 +21,9 @@ std::string_view to_string(LetterClass c) noexcept {
 LetterClassTable LetterClassTable::parse(std::string_view contents, std::string_view file_name) {
   LetterClassTable table;
   for (const auto& row : parse_tsv(contents)) {
-    if (row.fields.size() != 2)
-      throw DataError(file_name, row.line, "expected 2 tab-separated fields: letter, class");
+    if (row.fields.size() < 2)
+      throw DataError(file_name, row.line, "expected tab-separated fields: letter, class, ...");
+    if (row.fields[1] == "digraph") continue;  // ch, gh: two letters, each classed on its own row
     utf8proc_int32_t code = 0;
     const auto* bytes = reinterpret_cast<const utf8proc_uint8_t*>(row.fields[0].data());
     const auto length = utf8proc_iterate(bytes, static_cast<utf8proc_ssize_t>(row.fields[0].size()), &code);
@@ -41,7 +42,7 @@ LetterClassTable LetterClassTable::parse(std::string_view contents, std::string_
 }
 
 const LetterClassTable& LetterClassTable::romanian() {
-  static const LetterClassTable table = parse(require_embedded_file("letter_classes.tsv"), "letter_classes.tsv");
+  static const LetterClassTable table = parse(require_embedded_file("letters.tsv"), "letters.tsv");
   return table;
 }
 

@@ -6,7 +6,7 @@
 
 namespace rovis {
 
-// The contents of the embedded file `name` (its file name, e.g. "letter_classes.tsv").
+// The contents of the embedded file `name` (its file name, e.g. "letters.tsv").
 std::optional<std::string_view> embedded_file(std::string_view name);
 
 // Every embedded file name, in build order.

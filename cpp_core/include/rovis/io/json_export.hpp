@@ -4,6 +4,7 @@
 #include <string>
 
 #include "rovis/phonology/letter_classes.hpp"
+#include "rovis/phonology/phonemize.hpp"
 #include "rovis/tracks/track.hpp"
 
 namespace rovis {
@@ -13,5 +14,9 @@ std::string tracks_to_json(const SampledTracks& tracks);
 
 // [{"letter": "ă", "class": "vowel", "begin": 0, "end": 1}, ...], spans in characters.
 std::string letters_to_json(std::span<const Letter> letters);
+
+// The whole front end's result: words with syllables and phonemes (class, span, IPA), events
+// (pauses with cues, emotion tags) and diagnostics.
+std::string utterance_to_json(const Utterance& u);
 
 }  // namespace rovis

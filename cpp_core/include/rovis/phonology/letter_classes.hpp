@@ -1,6 +1,6 @@
 #pragma once
 // Stage "classify": every letter of the normalized text with its class from the embedded
-// table letter_classes.tsv. Syllabification refines vowels into vowels and semivowels later.
+// table letters.tsv. Syllabification refines vowels into vowels and semivowels later.
 #include <string_view>
 #include <unordered_map>
 #include <vector>
@@ -25,7 +25,7 @@ struct Letter {
 
 class LetterClassTable {
  public:
-  // Parses the letter_classes.tsv format; `file_name` is used in DataError messages.
+  // Parses the first two columns of the letters.tsv format; `file_name` is used in DataError messages.
   static LetterClassTable parse(std::string_view contents, std::string_view file_name);
   // The table embedded in the build.
   static const LetterClassTable& romanian();

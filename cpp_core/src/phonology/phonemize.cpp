@@ -1,0 +1,604 @@
+// Words -> syllables -> phonemes. The recipe, per word (phonemize_word):
+//   1. syllable rules mark forced breaks and forced nuclei (syllable_rules.tsv, written accents);
+//   2. consonant units: ch gh before e/i, c g before e/i, x; the e/i after them is silent before
+//      a o u (letters.tsv);
+//   3. a final i after a consonant is non-syllabic [ʲ] when the word has another vowel;
+//   4. each run of vowel letters splits into syllable nuclei with diphthongs.tsv;
+//   5. consonants between nuclei split by DOOM's rules (consonant_groups.tsv);
+//   6. phonemes are emitted with their classes, syllables and spans.
+#include "rovis/phonology/phonemize.hpp"
+
+#include <algorithm>
+#include <array>
+#include <deque>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "rovis/core/error.hpp"
+#include "rovis/core/tsv.hpp"
+
+namespace rovis {
+namespace {
+
+std::u32string u32(std::string_view utf8) {
+  std::u32string out;
+  for (const auto& unit : normalize_text(utf8).units) out.push_back(unit.code);
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Tables
+
+struct LetterSound {
+  bool vowel = false;
+  std::string_view ipa, semivowel, before_front;  // before_front: before e/i (c g, ch gh)
+};
+
+enum class Role : std::uint8_t { Nucleus, Semivowel };
+
+struct Group {  // diphthongs.tsv
+  std::u32string letters;
+  std::array<Role, 3> roles{};
+  bool falling = false;  // ends with a semivowel
+};
+
+struct SyllableRule {  // syllable_rules.tsv
+  std::u32string pattern;            // letters, 'C' and 'V'
+  bool at_start = false, at_end = false;
+  std::vector<bool> break_before;    // per pattern position
+  std::vector<bool> nucleus;         // per pattern position
+};
+
+class Tables {
+ public:
+  Tables() {
+    load_letters();
+    load_groups();
+    load_rules();
+    load_consonant_groups();
+  }
+
+  const LetterSound* letter(char32_t c) const {
+    const auto found = letters_.find(c);
+    return found == letters_.end() ? nullptr : &found->second;
+  }
+  bool is_vowel(char32_t c) const {
+    const auto* l = letter(c);
+    return l != nullptr && l->vowel;
+  }
+  std::string_view digraph_before_front(char32_t first) const {
+    const auto found = digraphs_.find(first);
+    return found == digraphs_.end() ? std::string_view{} : found->second;
+  }
+  const std::vector<Group>& groups_starting(char32_t c) const {
+    static const std::vector<Group> none;
+    const auto found = groups_.find(c);
+    return found == groups_.end() ? none : found->second;
+  }
+  const std::vector<SyllableRule>& rules() const { return rules_; }
+  bool is_onset(char32_t a, char32_t b) const { return onsets_.count(std::u32string{a, b}) != 0; }
+  // Where a consonant group splits, counted in letters from its start; 0 if no rule.
+  std::size_t split_point(std::u32string_view cluster) const {
+    for (const auto& [letters, at] : splits_)
+      if (cluster.substr(0, letters.size()) == letters) return at;
+    return 0;
+  }
+  // Interned strings for phonemes: every IPA string lives as long as the program.
+  std::string_view intern(std::string_view s) {
+    const auto found = interned_.find(std::string(s));
+    if (found != interned_.end()) return *found;
+    return *interned_.insert(std::string(s)).first;
+  }
+  std::string_view palatalized(std::string_view ipa) const {
+    const auto found = palatalized_.find(ipa);
+    return found == palatalized_.end() ? ipa : found->second;
+  }
+
+ private:
+  void load_letters() {
+    constexpr std::string_view file = "letters.tsv";
+    for (const auto& row : parse_tsv(require_embedded_file(file))) {
+      if (row.fields.size() != 5) throw DataError(file, row.line, "expected: letter, class, ipa, semivowel_ipa, ipa_before_e_i");
+      const std::u32string letter = u32(row.fields[0]);
+      auto field = [&](std::size_t i) { return row.fields[i] == "-" ? std::string_view{} : intern(row.fields[i]); };
+      if (row.fields[1] == "digraph") {
+        if (letter.size() != 2 || letter[1] != U'h') throw DataError(file, row.line, "a digraph is a letter followed by h");
+        digraphs_[letter[0]] = field(4);
+        continue;
+      }
+      if (letter.size() != 1) throw DataError(file, row.line, "a letter row holds one letter");
+      LetterSound sound;
+      if (row.fields[1] == "vowel") sound.vowel = true;
+      else if (row.fields[1] != "consonant") throw DataError(file, row.line, "class is vowel, consonant or digraph");
+      sound.ipa = field(2);
+      sound.semivowel = field(3);
+      sound.before_front = field(4);
+      if (sound.ipa.empty()) throw DataError(file, row.line, "every letter needs an ipa");
+      if (!sound.vowel) palatalized_[sound.ipa] = intern(std::string(sound.ipa) + "ʲ");
+      letters_[letter[0]] = sound;
+    }
+    for (const auto& [first, ipa] : digraphs_) palatalized_[ipa] = intern(std::string(ipa) + "ʲ");
+    for (std::string_view s : {"tʃ", "dʒ", "k", "s", "ɡ", "z"}) palatalized_[intern(s)] = intern(std::string(s) + "ʲ");
+  }
+
+  void load_groups() {
+    constexpr std::string_view file = "diphthongs.tsv";
+    for (const auto& row : parse_tsv(require_embedded_file(file))) {
+      if (row.fields.size() != 2) throw DataError(file, row.line, "expected: letters, pattern");
+      Group g;
+      g.letters = u32(row.fields[0]);
+      const std::string_view pattern = row.fields[1];
+      if (g.letters.size() < 2 || g.letters.size() > 3 || pattern.size() != g.letters.size())
+        throw DataError(file, row.line, "a group has 2 or 3 vowels and one pattern letter each");
+      int nuclei = 0;
+      for (std::size_t i = 0; i < pattern.size(); ++i) {
+        if (pattern[i] == 'V') { g.roles[i] = Role::Nucleus; ++nuclei; }
+        else if (pattern[i] == 'S') g.roles[i] = Role::Semivowel;
+        else throw DataError(file, row.line, "pattern letters are V and S");
+        if (!is_vowel(g.letters[i])) throw DataError(file, row.line, "groups are made of vowel letters");
+      }
+      if (nuclei != 1) throw DataError(file, row.line, "a group has exactly one nucleus V");
+      g.falling = g.roles[pattern.size() - 1] == Role::Semivowel;
+      groups_[g.letters[0]].push_back(g);
+    }
+  }
+
+  void load_rules() {
+    constexpr std::string_view file = "syllable_rules.tsv";
+    for (const auto& row : parse_tsv(require_embedded_file(file))) {
+      if (row.fields.size() != 2) throw DataError(file, row.line, "expected: pattern, marks");
+      SyllableRule rule;
+      std::u32string pattern = u32(row.fields[0]);
+      if (!pattern.empty() && pattern.front() == U'^') { rule.at_start = true; pattern.erase(0, 1); }
+      if (!pattern.empty() && pattern.back() == U'$') { rule.at_end = true; pattern.pop_back(); }
+      if (pattern.empty()) throw DataError(file, row.line, "empty pattern");
+      rule.pattern = pattern;
+      rule.break_before.assign(pattern.size(), false);
+      rule.nucleus.assign(pattern.size(), false);
+      std::size_t at = 0;
+      for (char32_t m : u32(row.fields[1])) {
+        if (m == U'-') {
+          if (at == 0 || at >= pattern.size()) throw DataError(file, row.line, "'-' must stand between two letters");
+          rule.break_before[at] = true;
+          continue;
+        }
+        char32_t plain = m;
+        switch (m) {
+          case U'á': plain = U'a'; break;
+          case U'é': plain = U'e'; break;
+          case U'í': plain = U'i'; break;
+          case U'ó': plain = U'o'; break;
+          case U'ú': plain = U'u'; break;
+          default: break;
+        }
+        if (at >= pattern.size() || pattern[at] != plain)
+          throw DataError(file, row.line, "marks must repeat the pattern's letters in order");
+        rule.nucleus[at] = plain != m;
+        ++at;
+      }
+      if (at != pattern.size()) throw DataError(file, row.line, "marks must repeat the whole pattern");
+      rules_.push_back(std::move(rule));
+    }
+  }
+
+  void load_consonant_groups() {
+    constexpr std::string_view file = "consonant_groups.tsv";
+    for (const auto& row : parse_tsv(require_embedded_file(file))) {
+      if (row.fields[0] == "onset" && row.fields.size() == 2) {
+        const auto letters = u32(row.fields[1]);
+        if (letters.size() != 2) throw DataError(file, row.line, "an onset is two consonants");
+        onsets_.insert(letters);
+      } else if (row.fields[0] == "split" && row.fields.size() == 3) {
+        const auto letters = u32(row.fields[1]);
+        const auto marked = u32(row.fields[2]);
+        const auto dash = marked.find(U'-');
+        if (dash == std::u32string::npos || marked.substr(0, dash) + marked.substr(dash + 1) != letters)
+          throw DataError(file, row.line, "split must repeat the letters with one '-'");
+        splits_.emplace_back(letters, dash);
+      } else {
+        throw DataError(file, row.line, "expected 'onset LETTERS' or 'split LETTERS SPLIT'");
+      }
+    }
+    std::sort(splits_.begin(), splits_.end(), [](const auto& a, const auto& b) { return a.first.size() > b.first.size(); });
+  }
+
+  std::unordered_map<char32_t, LetterSound> letters_;
+  std::unordered_map<char32_t, std::string_view> digraphs_;
+  std::unordered_map<char32_t, std::vector<Group>> groups_;
+  std::vector<SyllableRule> rules_;
+  std::unordered_set<std::u32string> onsets_;
+  std::vector<std::pair<std::u32string, std::size_t>> splits_;
+  std::unordered_set<std::string> interned_;
+  std::unordered_map<std::string_view, std::string_view> palatalized_;
+};
+
+Tables& tables() {
+  static Tables t;
+  return t;
+}
+
+// ---------------------------------------------------------------------------------------------
+// One word
+
+constexpr std::uint8_t kBreakBefore = 1;  // a syllable must start at this letter
+constexpr std::uint8_t kNucleus = 2;      // this vowel must be a syllable's nucleus
+constexpr std::uint8_t kSilent = 4;       // spelling mark: the e/i of ce ci ge gi... before a o u
+constexpr std::uint8_t kSemivowel = 8;    // this vowel is a semivowel
+constexpr std::uint8_t kFinalI = 16;      // the non-syllabic final i: palatalizes its consonant
+
+struct Unit {  // a consonant (one or two letters) or a vowel letter
+  std::uint32_t begin = 0, end = 0;  // letters of the word
+  bool vowel = false;
+  std::string_view ipa, ipa2;        // consonants; ipa2 for x = k s / ɡ z
+};
+
+class WordPhonemizer {
+ public:
+  explicit WordPhonemizer(Tables& t) : t_(t) {}
+
+  void run(Utterance& u, std::uint32_t word_index, std::u32string_view w, const std::uint8_t* flags,
+           const Span* spans, std::uint32_t letters_offset) {
+    n_ = w.size();
+    w_ = w;
+    marks_.assign(n_, 0);
+    vowel_.resize(n_);
+    for (std::size_t i = 0; i < n_; ++i) {
+      vowel_[i] = t_.is_vowel(w[i]);
+      if (flags[i] & kLetterAccented) marks_[i] |= kNucleus;
+    }
+    apply_rules();
+    build_units();
+    mark_final_i();
+    find_nuclei();
+    split_syllables();
+    emit(u, word_index, spans, letters_offset);
+  }
+
+ private:
+  bool consonant_at(std::size_t i) const { return i < n_ && !vowel_[i]; }
+
+  void apply_rules() {
+    for (const auto& rule : t_.rules()) {
+      const std::size_t m = rule.pattern.size();
+      if (m > n_) continue;
+      const std::size_t first = rule.at_end ? n_ - m : 0;
+      const std::size_t last = rule.at_start ? 0 : n_ - m;
+      for (std::size_t start = first; start <= last; ++start) {
+        bool match = true;
+        for (std::size_t k = 0; k < m && match; ++k) {
+          const char32_t p = rule.pattern[k];
+          const char32_t c = w_[start + k];
+          match = p == U'C' ? !vowel_[start + k] : p == U'V' ? vowel_[start + k] : p == c;
+        }
+        if (!match) continue;
+        for (std::size_t k = 0; k < m; ++k) {
+          if (rule.break_before[k]) marks_[start + k] |= kBreakBefore;
+          if (rule.nucleus[k]) marks_[start + k] |= kNucleus;
+        }
+      }
+    }
+  }
+
+  static bool front(char32_t c) { return c == U'e' || c == U'i'; }
+  static bool back_or_open(char32_t c) { return c == U'a' || c == U'o' || c == U'u' || c == U'ă' || c == U'â' || c == U'î'; }
+
+  void build_units() {
+    units_.clear();
+    for (std::size_t i = 0; i < n_;) {
+      const char32_t c = w_[i];
+      const LetterSound* sound = t_.letter(c);
+      if (sound == nullptr) {  // not a letter RoVis knows (a symbol inside a word): skip it
+        ++i;
+        continue;
+      }
+      if (sound->vowel) {
+        units_.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i + 1), true, {}, {}});
+        ++i;
+        continue;
+      }
+      Unit unit{static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i + 1), false, sound->ipa, {}};
+      std::size_t front_vowel = n_;  // the e/i that makes a ce/ci/che/chi group
+      if (const auto digraph = t_.digraph_before_front(c); !digraph.empty() && i + 2 < n_ && w_[i + 1] == U'h' && front(w_[i + 2])) {
+        unit.end = static_cast<std::uint32_t>(i + 2);
+        unit.ipa = digraph;
+        front_vowel = i + 2;
+      } else if (!sound->before_front.empty() && i + 1 < n_ && front(w_[i + 1])) {
+        unit.ipa = sound->before_front;
+        front_vowel = i + 1;
+      } else if (c == U'x') {
+        // ɡz in initial ex + vowel (examen, exact, exista), ks elsewhere (taxi, expert).
+        const bool voiced = i == 1 && w_[0] == U'e' && i + 1 < n_ && vowel_[i + 1];
+        unit.ipa = t_.intern(voiced ? "ɡ" : "k");
+        unit.ipa2 = t_.intern(voiced ? "z" : "s");
+      }
+      // ceas, cioc, ghiocel: before a o u the e/i only marks the consonant and is not spoken.
+      if (front_vowel + 1 < n_ && back_or_open(w_[front_vowel + 1]) && !(marks_[front_vowel] & kNucleus) &&
+          !(marks_[front_vowel + 1] & kBreakBefore))
+        marks_[front_vowel] |= kSilent;
+      units_.push_back(unit);
+      i = unit.end;
+    }
+  }
+
+  // lupi, plopi, ochi, faci: a single final i after a consonant is [ʲ], unless it is the word's
+  // only vowel (zi, și) or a rule or accent makes it a nucleus.
+  void mark_final_i() {
+    if (n_ < 2 || w_[n_ - 1] != U'i' || !consonant_at(n_ - 2) || (marks_[n_ - 1] & kNucleus)) return;
+    for (std::size_t i = 0; i + 1 < n_; ++i)
+      if (vowel_[i] && !(marks_[i] & kSilent)) {
+        marks_[n_ - 1] |= kFinalI;
+        return;
+      }
+  }
+
+  bool speaks_vowel(std::size_t i) const { return vowel_[i] && !(marks_[i] & (kSilent | kFinalI)); }
+
+  // Splits every run of spoken vowels into nuclei and semivowels (diphthongs.tsv).
+  void find_nuclei() {
+    nuclei_.clear();
+    std::size_t i = 0;
+    while (i < n_) {
+      if (!speaks_vowel(i)) { ++i; continue; }
+      // A run: spoken vowels with only silent letters between them (c-e-a: "ea" after ce is "a").
+      run_.clear();
+      std::size_t j = i;
+      while (j < n_ && (speaks_vowel(j) || (vowel_[j] && (marks_[j] & kSilent)))) {
+        if (speaks_vowel(j)) {
+          if (!run_.empty() && (marks_[j] & kBreakBefore)) break;
+          run_.push_back(j);
+        }
+        ++j;
+      }
+      split_run();
+      i = run_.back() + 1;
+    }
+  }
+
+  struct Cost {
+    std::uint32_t syllables = 0, lone_weak = 0, falling = 0;
+    bool operator<(const Cost& o) const {
+      return std::tie(syllables, lone_weak, falling) < std::tie(o.syllables, o.lone_weak, o.falling);
+    }
+  };
+
+  void split_run() {
+    const std::size_t m = run_.size();
+    const bool after_consonant = run_[0] > 0 && !vowel_[run_[0] - 1];
+    constexpr Cost kNone{~0u, 0, 0};
+    best_.assign(m + 1, kNone);
+    choice_.assign(m + 1, {});
+    best_[0] = {};
+    for (std::size_t p = 0; p < m; ++p) {
+      if (best_[p].syllables == kNone.syllables) continue;
+      // A single vowel as a nucleus. A lone i or u right after another vowel is a poor nucleus.
+      const char32_t c = w_[run_[p]];
+      Cost single = best_[p];
+      ++single.syllables;
+      if (p > 0 && (c == U'i' || c == U'u') && !(marks_[run_[p]] & kNucleus)) ++single.lone_weak;
+      relax(p, 1, single, nullptr);
+      for (const Group& g : t_.groups_starting(c)) {
+        const std::size_t len = g.letters.size();
+        if (p + len > m || !fits(g, p)) continue;
+        // iu is rising at the start of a word or after a vowel (iute, aiurea), falling after a
+        // consonant (fiu).
+        if (g.letters == U"iu" && (p == 0 && after_consonant) != g.falling) continue;
+        Cost cost = best_[p];
+        ++cost.syllables;
+        cost.falling += g.falling;
+        relax(p, len, cost, &g);
+      }
+    }
+    // Walk back through the choices and record nuclei and semivowels.
+    std::size_t end = m;
+    std::size_t first_nucleus = nuclei_.size();
+    while (end > 0) {
+      const auto [start, group] = choice_[end];
+      std::size_t nucleus = run_[start];
+      for (std::size_t k = start; k < end; ++k) {
+        const bool semivowel = group != nullptr && group->roles[k - start] == Role::Semivowel;
+        if (semivowel) marks_[run_[k]] |= kSemivowel;
+        else nucleus = run_[k];
+      }
+      nuclei_.push_back({run_[start], run_[end - 1], nucleus});
+      end = start;
+    }
+    std::reverse(nuclei_.begin() + static_cast<std::ptrdiff_t>(first_nucleus), nuclei_.end());
+  }
+
+  bool fits(const Group& g, std::size_t p) const {
+    for (std::size_t k = 0; k < g.letters.size(); ++k) {
+      const std::size_t letter = run_[p + k];
+      if (w_[letter] != g.letters[k]) return false;
+      if (k > 0 && (marks_[letter] & kBreakBefore)) return false;
+      if (g.roles[k] == Role::Semivowel && (marks_[letter] & kNucleus)) return false;
+    }
+    return true;
+  }
+
+  void relax(std::size_t p, std::size_t len, const Cost& cost, const Group* g) {
+    if (cost < best_[p + len]) {
+      best_[p + len] = cost;
+      choice_[p + len] = {p, g};
+    }
+  }
+
+  // Decides where each syllable starts: the consonant units between two nuclei split by DOOM.
+  void split_syllables() {
+    starts_.clear();
+    if (nuclei_.empty()) {  // hm, pst: one syllable without a vowel
+      starts_.push_back(0);
+      return;
+    }
+    starts_.push_back(0);
+    for (std::size_t k = 1; k < nuclei_.size(); ++k) {
+      const std::size_t left = nuclei_[k - 1].last + 1;  // first letter after the previous nucleus group
+      const std::size_t right = nuclei_[k].first;        // first letter of this group
+      starts_.push_back(syllable_start(left, right));
+    }
+  }
+
+  std::size_t syllable_start(std::size_t left, std::size_t right) const {
+    for (std::size_t i = left; i <= right; ++i)
+      if ((marks_[i] & kBreakBefore) && i < n_ && !(marks_[i] & kSilent)) return i;
+    // The consonant units between the nuclei.
+    cluster_.clear();
+    for (const Unit& unit : units_)
+      if (!unit.vowel && unit.begin >= left && unit.end <= right) cluster_.push_back(&unit);
+    if (cluster_.empty()) return right;
+    if (cluster_.size() == 1) return cluster_[0]->begin;
+    auto single_letter = [&](const Unit* u) { return u->end - u->begin == 1 ? w_[u->begin] : U'\0'; };
+    if (cluster_.size() == 2) {
+      const char32_t a = single_letter(cluster_[0]), b = single_letter(cluster_[1]);
+      const bool onset = (a != U'\0' && b != U'\0' && t_.is_onset(a, b)) ||
+                         (a == U'\0' && (b == U'l' || b == U'r'));  // ch/gh + l r: ghl? rare, keep together
+      return onset ? cluster_[0]->begin : cluster_[1]->begin;
+    }
+    std::u32string letters;
+    for (const Unit* u : cluster_) letters.append(w_.substr(u->begin, u->end - u->begin));
+    if (const std::size_t at = t_.split_point(letters); at > 0) {
+      std::size_t count = 0;
+      for (const Unit* u : cluster_) {
+        if (count >= at) return u->begin;
+        count += u->end - u->begin;
+      }
+    }
+    return cluster_[1]->begin;  // as-pru, ab-stract, in-stru-ment
+  }
+
+  void emit(Utterance& u, std::uint32_t word_index, const Span* spans, std::uint32_t letters_offset) {
+    const auto first_syllable = static_cast<std::uint32_t>(u.syllables.size());
+    for (std::size_t k = 0; k < starts_.size(); ++k) {
+      Syllable s;
+      s.word = word_index;
+      s.letters_begin = letters_offset + static_cast<std::uint32_t>(starts_[k]);
+      s.letters_end = letters_offset + static_cast<std::uint32_t>(k + 1 < starts_.size() ? starts_[k + 1] : n_);
+      for (std::uint32_t i = s.letters_begin; i < s.letters_end; ++i)
+        s.stressed = s.stressed || (u.script.letter_flags[i] & kLetterAccented);
+      u.syllables.push_back(s);
+    }
+    auto syllable_of = [&](std::size_t letter) {
+      const auto it = std::upper_bound(starts_.begin(), starts_.end(), letter);
+      return first_syllable + static_cast<std::uint32_t>(it - starts_.begin() - 1);
+    };
+    auto push = [&](std::string_view ipa, PhonemeClass cls, std::size_t begin, std::size_t end) {
+      Phoneme p;
+      p.ipa = ipa;
+      p.phoneme_class = cls;
+      p.word = word_index;
+      p.syllable = syllable_of(begin);
+      p.source = {spans[begin].begin, spans[end - 1].end};
+      p.stressed = u.syllables[p.syllable].stressed && u.syllables[p.syllable].letters_begin == letters_offset + begin;
+      u.phonemes.push_back(p);
+    };
+    for (std::size_t k = 0; k < units_.size(); ++k) {
+      const Unit& unit = units_[k];
+      if (unit.vowel) {
+        const std::uint8_t m = marks_[unit.begin];
+        if (m & (kSilent | kFinalI)) continue;
+        const LetterSound* sound = t_.letter(w_[unit.begin]);
+        const bool semivowel = (m & kSemivowel) && !sound->semivowel.empty();
+        push(semivowel ? sound->semivowel : sound->ipa, semivowel ? PhonemeClass::Semivowel : PhonemeClass::Vowel,
+             unit.begin, unit.end);
+        continue;
+      }
+      // The consonant before a non-syllabic final i (or before its silent-free i in ochi) is palatalized.
+      const bool palatal = unit.end + 1 == n_ && (marks_[n_ - 1] & kFinalI);
+      const std::size_t end = palatal ? n_ : unit.end;
+      if (unit.ipa2.empty()) {
+        push(palatal ? t_.palatalized(unit.ipa) : unit.ipa, PhonemeClass::Consonant, unit.begin, end);
+      } else {
+        push(unit.ipa, PhonemeClass::Consonant, unit.begin, unit.end);
+        push(palatal ? t_.palatalized(unit.ipa2) : unit.ipa2, PhonemeClass::Consonant, unit.begin, end);
+      }
+    }
+  }
+
+  struct NucleusGroup {
+    std::size_t first, last, nucleus;  // letters
+  };
+
+  Tables& t_;
+  std::u32string_view w_;
+  std::size_t n_ = 0;
+  std::vector<std::uint8_t> marks_;
+  std::vector<bool> vowel_;
+  std::vector<Unit> units_;
+  std::vector<std::size_t> run_;
+  std::vector<Cost> best_;
+  std::vector<std::pair<std::size_t, const Group*>> choice_;
+  std::vector<NucleusGroup> nuclei_;
+  std::vector<std::size_t> starts_;
+  mutable std::vector<const Unit*> cluster_;
+};
+
+}  // namespace
+
+std::string_view to_string(PhonemeClass c) noexcept {
+  switch (c) {
+    case PhonemeClass::Vowel: return "vowel";
+    case PhonemeClass::Semivowel: return "semivowel";
+    case PhonemeClass::Consonant: return "consonant";
+    case PhonemeClass::Pause: return "pause";
+  }
+  return "consonant";
+}
+
+Utterance phonemize(const NormalizedText& text) {
+  Utterance u;
+  u.script = parse_script(text);
+  Tables& t = tables();
+  WordPhonemizer word_phonemizer(t);
+  const std::string_view pause_ipa = t.intern("_");
+  u.phonemes.reserve(u.script.letters.size() + u.script.tokens.size());
+  u.syllables.reserve(u.script.letters.size() / 2 + 1);
+  for (std::uint32_t k = 0; k < u.script.tokens.size(); ++k) {
+    const Token& token = u.script.tokens[k];
+    if (token.kind == TokenKind::Pause) {
+      Phoneme p;
+      p.ipa = pause_ipa;
+      p.phoneme_class = PhonemeClass::Pause;
+      p.word = static_cast<std::uint32_t>(u.words.size());
+      p.syllable = static_cast<std::uint32_t>(u.syllables.size());
+      p.source = token.source;
+      p.pause_seconds = token.value;
+      p.cue = token.cue;
+      u.phonemes.push_back(p);
+      continue;
+    }
+    if (token.kind != TokenKind::Word || token.letters_end == token.letters_begin) continue;
+    Word w;
+    w.token = k;
+    w.source = token.source;
+    w.syllables_begin = static_cast<std::uint32_t>(u.syllables.size());
+    w.phonemes_begin = static_cast<std::uint32_t>(u.phonemes.size());
+    const auto index = static_cast<std::uint32_t>(u.words.size());
+    word_phonemizer.run(u, index, u.script.word(token), u.script.letter_flags.data() + token.letters_begin,
+                        u.script.letter_spans.data() + token.letters_begin, token.letters_begin);
+    w.syllables_end = static_cast<std::uint32_t>(u.syllables.size());
+    w.phonemes_end = static_cast<std::uint32_t>(u.phonemes.size());
+    u.words.push_back(w);
+  }
+  return u;
+}
+
+Utterance phonemize(std::string_view utf8) { return phonemize(normalize_text(utf8)); }
+
+std::string syllables_text(const Utterance& u, const Word& w) {
+  std::u32string out;
+  for (std::uint32_t s = w.syllables_begin; s < w.syllables_end; ++s) {
+    if (s > w.syllables_begin) out.push_back(U'-');
+    out.append(u.syllable_letters(u.syllables[s]));
+  }
+  return to_utf8(out);
+}
+
+std::string ipa_text(const Utterance& u, const Word& w) {
+  std::string out;
+  for (std::uint32_t p = w.phonemes_begin; p < w.phonemes_end; ++p) {
+    if (p > w.phonemes_begin) out += ' ';
+    out += u.phonemes[p].ipa;
+  }
+  return out;
+}
+
+}  // namespace rovis
