@@ -40,6 +40,7 @@ struct Group {  // diphthongs.tsv
   std::u32string letters;
   std::array<Role, 3> roles{};
   bool falling = false;  // ends with a semivowel
+  bool splits_before_consonant = false;
 };
 
 struct SyllableRule {  // syllable_rules.tsv
@@ -124,7 +125,9 @@ class Tables {
   void load_groups() {
     constexpr std::string_view file = "diphthongs.tsv";
     for (const auto& row : parse_tsv(require_embedded_file(file))) {
-      if (row.fields.size() != 2) throw DataError(file, row.line, "expected: letters, pattern");
+      if (row.fields.size() != 2 && row.fields.size() != 3) throw DataError(file, row.line, "expected: letters, pattern [, before_consonant]");
+      if (row.fields.size() == 3 && row.fields[2] != "one" && row.fields[2] != "two")
+        throw DataError(file, row.line, "before_consonant is 'one' or 'two'");
       Group g;
       g.letters = u32(row.fields[0]);
       const std::string_view pattern = row.fields[1];
@@ -139,6 +142,7 @@ class Tables {
       }
       if (nuclei != 1) throw DataError(file, row.line, "a group has exactly one nucleus V");
       g.falling = g.roles[pattern.size() - 1] == Role::Semivowel;
+      g.splits_before_consonant = row.fields.size() == 3 && row.fields[2] == "two";
       groups_[g.letters[0]].push_back(g);
     }
   }
@@ -230,6 +234,7 @@ struct Unit {  // a consonant (one or two letters) or a vowel letter
   std::uint32_t begin = 0, end = 0;  // letters of the word
   bool vowel = false;
   std::string_view ipa, ipa2;        // consonants; ipa2 for x = k s / ɡ z
+  bool front_group = false;          // c g ch gh read before e/i: tʃ dʒ c ɟ
 };
 
 class WordPhonemizer {
@@ -268,7 +273,10 @@ class WordPhonemizer {
         for (std::size_t k = 0; k < m && match; ++k) {
           const char32_t p = rule.pattern[k];
           const char32_t c = w_[start + k];
-          match = p == U'C' ? !vowel_[start + k] : p == U'V' ? vowel_[start + k] : p == c;
+          match = p == U'C' ? !vowel_[start + k]
+                  : p == U'V' ? vowel_[start + k]
+                  : p == U'O' ? is_obstruent(c)
+                  : p == c;
         }
         if (!match) continue;
         for (std::size_t k = 0; k < m; ++k) {
@@ -278,6 +286,9 @@ class WordPhonemizer {
       }
     }
   }
+
+  // b c d f g h p t v: the consonants that start a syllable together with l or r.
+  static bool is_obstruent(char32_t c) { return std::u32string_view(U"bcdfghptv").find(c) != std::u32string_view::npos; }
 
   static bool front(char32_t c) { return c == U'e' || c == U'i'; }
   static bool back_or_open(char32_t c) { return c == U'a' || c == U'o' || c == U'u' || c == U'ă' || c == U'â' || c == U'î'; }
@@ -292,11 +303,11 @@ class WordPhonemizer {
         continue;
       }
       if (sound->vowel) {
-        units_.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i + 1), true, {}, {}});
+        units_.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i + 1), true, {}, {}, false});
         ++i;
         continue;
       }
-      Unit unit{static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i + 1), false, sound->ipa, {}};
+      Unit unit{static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i + 1), false, sound->ipa, {}, false};
       std::size_t front_vowel = n_;  // the e/i that makes a ce/ci/che/chi group
       if (const auto digraph = t_.digraph_before_front(c); !digraph.empty() && i + 2 < n_ && w_[i + 1] == U'h' && front(w_[i + 2])) {
         unit.end = static_cast<std::uint32_t>(i + 2);
@@ -311,10 +322,14 @@ class WordPhonemizer {
         unit.ipa = t_.intern(voiced ? "ɡ" : "k");
         unit.ipa2 = t_.intern(voiced ? "z" : "s");
       }
-      // ceas, cioc, ghiocel: before a o u the e/i only marks the consonant and is not spoken.
-      if (front_vowel + 1 < n_ && back_or_open(w_[front_vowel + 1]) && !(marks_[front_vowel] & kNucleus) &&
-          !(marks_[front_vowel + 1] & kBreakBefore))
+      // chior, ghiocel: before a o u the i of chi/ghi only marks the palatal consonant and is not
+      // spoken. After c and g (cioc, geam) the i or e stays as the semivowel j or e̯ that spreads
+      // the lips, as WikiPron and careful speech have it; a final -iu keeps its vowel (abagiu).
+      if (unit.end - unit.begin == 2 && front_vowel + 1 < n_ && w_[front_vowel] == U'i' &&
+          back_or_open(w_[front_vowel + 1]) && !(marks_[front_vowel] & kNucleus) &&
+          !(marks_[front_vowel + 1] & kBreakBefore) && !(front_vowel + 2 == n_ && w_[front_vowel + 1] == U'u'))
         marks_[front_vowel] |= kSilent;
+      unit.front_group = front_vowel < n_;
       units_.push_back(unit);
       i = unit.end;
     }
@@ -382,6 +397,8 @@ class WordPhonemizer {
         // iu is rising at the start of a word or after a vowel (iute, aiurea), falling after a
         // consonant (fiu).
         if (g.letters == U"iu" && (p == 0 && after_consonant) != g.falling) continue;
+        if (p == 0 && after_consonant && !hiatus_allowed_after_consonant(g)) continue;
+        if (g.splits_before_consonant && consonant_at(run_[p + len - 1] + 1)) continue;
         Cost cost = best_[p];
         ++cost.syllables;
         cost.falling += g.falling;
@@ -403,6 +420,32 @@ class WordPhonemizer {
       end = start;
     }
     std::reverse(nuclei_.begin() + static_cast<std::ptrdiff_t>(first_nucleus), nuclei_.end());
+  }
+
+  // After a consonant, Romanian keeps i + vowel as a diphthong mostly in a word's first
+  // syllable (piatră, fier, viață); later in the word it is hiatus (a-bre-vi-at, a-me-li-o-rat,
+  // ac-ți-o-na). u + a is hiatus after any consonant (ac-tu-al, nu-an-ță).
+  bool hiatus_allowed_after_consonant(const Group& g) const {
+    // The e/i of ce ci ge gi always leans on its vowel: ni-cio-da-tă, pi-cior, a-ceas-ta.
+    if (run_[0] == front_group_vowel()) return true;
+    const bool first_syllable = !spoken_vowel_before(run_[0]);
+    const char32_t first = g.letters[0];
+    if (first == U'i' && g.roles[0] == Role::Semivowel) return first_syllable;
+    if (first == U'u' && g.roles[0] == Role::Semivowel) return false;
+    return true;
+  }
+
+  // The e or i right after c/g/ch/gh in the run being split, if there is one.
+  std::size_t front_group_vowel() const {
+    for (const Unit& unit : units_)
+      if (unit.front_group && unit.end == run_[0]) return unit.end;
+    return n_;
+  }
+
+  bool spoken_vowel_before(std::size_t letter) const {
+    for (std::size_t i = 0; i < letter; ++i)
+      if (speaks_vowel(i)) return true;
+    return false;
   }
 
   bool fits(const Group& g, std::size_t p) const {
