@@ -43,11 +43,17 @@ struct Group {  // diphthongs.tsv
   bool splits_before_consonant = false;
 };
 
-struct SyllableRule {  // syllable_rules.tsv
-  std::u32string pattern;            // letters, 'C' and 'V'
+struct RuleToken {  // one position of a syllable_rules.tsv pattern
+  enum class Kind : std::uint8_t { Letter, Consonant, Vowel, Obstruent, NotFrontGroup, Set, NotSet };
+  Kind kind = Kind::Letter;
+  char32_t letter = 0;
+  std::u32string set;
+  bool break_before = false, nucleus = false, semivowel = false;
+};
+
+struct SyllableRule {
+  std::vector<RuleToken> tokens;
   bool at_start = false, at_end = false;
-  std::vector<bool> break_before;    // per pattern position
-  std::vector<bool> nucleus;         // per pattern position
 };
 
 class Tables {
@@ -147,40 +153,60 @@ class Tables {
     }
   }
 
+  // A rule is one marked pattern, e.g. "Cí-e$": the letters to find, with the marks to apply.
   void load_rules() {
     constexpr std::string_view file = "syllable_rules.tsv";
     for (const auto& row : parse_tsv(require_embedded_file(file))) {
-      if (row.fields.size() != 2) throw DataError(file, row.line, "expected: pattern, marks");
+      if (row.fields.size() != 1) throw DataError(file, row.line, "expected one marked pattern per line");
+      const std::u32string text = u32(row.fields[0]);
       SyllableRule rule;
-      std::u32string pattern = u32(row.fields[0]);
-      if (!pattern.empty() && pattern.front() == U'^') { rule.at_start = true; pattern.erase(0, 1); }
-      if (!pattern.empty() && pattern.back() == U'$') { rule.at_end = true; pattern.pop_back(); }
-      if (pattern.empty()) throw DataError(file, row.line, "empty pattern");
-      rule.pattern = pattern;
-      rule.break_before.assign(pattern.size(), false);
-      rule.nucleus.assign(pattern.size(), false);
-      std::size_t at = 0;
-      for (char32_t m : u32(row.fields[1])) {
-        if (m == U'-') {
-          if (at == 0 || at >= pattern.size()) throw DataError(file, row.line, "'-' must stand between two letters");
-          rule.break_before[at] = true;
+      bool pending_break = false;
+      for (std::size_t i = 0; i < text.size(); ++i) {
+        const char32_t c = text[i];
+        if (c == U'^' && i == 0) { rule.at_start = true; continue; }
+        if (c == U'$' && i + 1 == text.size()) { rule.at_end = true; continue; }
+        if (c == U'-') {
+          if (rule.tokens.empty() || pending_break) throw DataError(file, row.line, "'-' must stand between two letters");
+          pending_break = true;
           continue;
         }
-        char32_t plain = m;
-        switch (m) {
-          case U'á': plain = U'a'; break;
-          case U'é': plain = U'e'; break;
-          case U'í': plain = U'i'; break;
-          case U'ó': plain = U'o'; break;
-          case U'ú': plain = U'u'; break;
-          default: break;
+        if (c == U'\u032F') {  // combining inverted breve below: i̯, this vowel is a semivowel
+          if (rule.tokens.empty() || rule.tokens.back().kind != RuleToken::Kind::Letter)
+            throw DataError(file, row.line, "the semivowel mark follows a letter");
+          rule.tokens.back().semivowel = true;
+          continue;
         }
-        if (at >= pattern.size() || pattern[at] != plain)
-          throw DataError(file, row.line, "marks must repeat the pattern's letters in order");
-        rule.nucleus[at] = plain != m;
-        ++at;
+        RuleToken token;
+        token.break_before = pending_break;
+        pending_break = false;
+        if (c == U'[') {
+          const std::size_t close = text.find(U']', i);
+          if (close == std::u32string::npos) throw DataError(file, row.line, "'[' without ']'");
+          std::u32string set = text.substr(i + 1, close - i - 1);
+          token.kind = RuleToken::Kind::Set;
+          if (!set.empty() && set[0] == U'^') { token.kind = RuleToken::Kind::NotSet; set.erase(0, 1); }
+          if (set.empty()) throw DataError(file, row.line, "empty letter set");
+          token.set = set;
+          i = close;
+        } else if (c == U'C') token.kind = RuleToken::Kind::Consonant;
+        else if (c == U'V') token.kind = RuleToken::Kind::Vowel;
+        else if (c == U'O') token.kind = RuleToken::Kind::Obstruent;
+        else if (c == U'K') token.kind = RuleToken::Kind::NotFrontGroup;
+        else {
+          token.letter = c;
+          switch (c) {  // an acute accent: this vowel is a nucleus
+            case U'á': token.letter = U'a'; token.nucleus = true; break;
+            case U'é': token.letter = U'e'; token.nucleus = true; break;
+            case U'í': token.letter = U'i'; token.nucleus = true; break;
+            case U'ó': token.letter = U'o'; token.nucleus = true; break;
+            case U'ú': token.letter = U'u'; token.nucleus = true; break;
+            default: break;
+          }
+          if (!letters_.count(token.letter)) throw DataError(file, row.line, "'" + to_utf8(std::u32string(1, c)) + "' is not a letter or a class");
+        }
+        rule.tokens.push_back(std::move(token));
       }
-      if (at != pattern.size()) throw DataError(file, row.line, "marks must repeat the whole pattern");
+      if (rule.tokens.empty() || pending_break) throw DataError(file, row.line, "a pattern cannot be empty or end in '-'");
       rules_.push_back(std::move(rule));
     }
   }
@@ -229,6 +255,7 @@ constexpr std::uint8_t kNucleus = 2;      // this vowel must be a syllable's nuc
 constexpr std::uint8_t kSilent = 4;       // spelling mark: the e/i of ce ci ge gi... before a o u
 constexpr std::uint8_t kSemivowel = 8;    // this vowel is a semivowel
 constexpr std::uint8_t kFinalI = 16;      // the non-syllabic final i: palatalizes its consonant
+constexpr std::uint8_t kForcedSemivowel = 32;  // a rule says this vowel is a semivowel
 
 struct Unit {  // a consonant (one or two letters) or a vowel letter
   std::uint32_t begin = 0, end = 0;  // letters of the word
@@ -262,26 +289,34 @@ class WordPhonemizer {
  private:
   bool consonant_at(std::size_t i) const { return i < n_ && !vowel_[i]; }
 
+  bool matches(const RuleToken& token, std::size_t i) const {
+    const char32_t c = w_[i];
+    switch (token.kind) {
+      case RuleToken::Kind::Letter: return c == token.letter;
+      case RuleToken::Kind::Consonant: return !vowel_[i];
+      case RuleToken::Kind::Vowel: return vowel_[i];
+      case RuleToken::Kind::Obstruent: return is_obstruent(c);
+      case RuleToken::Kind::NotFrontGroup: return !vowel_[i] && c != U'c' && c != U'g' && c != U'h';
+      case RuleToken::Kind::Set: return token.set.find(c) != std::u32string::npos;
+      case RuleToken::Kind::NotSet: return token.set.find(c) == std::u32string::npos;
+    }
+    return false;
+  }
+
   void apply_rules() {
     for (const auto& rule : t_.rules()) {
-      const std::size_t m = rule.pattern.size();
+      const std::size_t m = rule.tokens.size();
       if (m > n_) continue;
       const std::size_t first = rule.at_end ? n_ - m : 0;
       const std::size_t last = rule.at_start ? 0 : n_ - m;
       for (std::size_t start = first; start <= last; ++start) {
         bool match = true;
-        for (std::size_t k = 0; k < m && match; ++k) {
-          const char32_t p = rule.pattern[k];
-          const char32_t c = w_[start + k];
-          match = p == U'C' ? !vowel_[start + k]
-                  : p == U'V' ? vowel_[start + k]
-                  : p == U'O' ? is_obstruent(c)
-                  : p == c;
-        }
+        for (std::size_t k = 0; k < m && match; ++k) match = matches(rule.tokens[k], start + k);
         if (!match) continue;
         for (std::size_t k = 0; k < m; ++k) {
-          if (rule.break_before[k]) marks_[start + k] |= kBreakBefore;
-          if (rule.nucleus[k]) marks_[start + k] |= kNucleus;
+          if (rule.tokens[k].break_before) marks_[start + k] |= kBreakBefore;
+          if (rule.tokens[k].nucleus) marks_[start + k] |= kNucleus;
+          if (rule.tokens[k].semivowel) marks_[start + k] |= kForcedSemivowel;
         }
       }
     }
@@ -322,12 +357,12 @@ class WordPhonemizer {
         unit.ipa = t_.intern(voiced ? "ɡ" : "k");
         unit.ipa2 = t_.intern(voiced ? "z" : "s");
       }
-      // chior, ghiocel: before a o u the i of chi/ghi only marks the palatal consonant and is not
-      // spoken. After c and g (cioc, geam) the i or e stays as the semivowel j or e̯ that spreads
-      // the lips, as WikiPron and careful speech have it; a final -iu keeps its vowel (abagiu).
-      if (unit.end - unit.begin == 2 && front_vowel + 1 < n_ && w_[front_vowel] == U'i' &&
-          back_or_open(w_[front_vowel + 1]) && !(marks_[front_vowel] & kNucleus) &&
-          !(marks_[front_vowel + 1] & kBreakBefore) && !(front_vowel + 2 == n_ && w_[front_vowel + 1] == U'u'))
+      // cioc, ciudat, ghiocel: before a o u the i only marks the consonant and is not spoken
+      // (the paper's ciob [tʃob]), except in a final -iu (abagiu [dʒiw]). The e of cea, gea is
+      // kept as the semivowel e̯ of the diphthong ea, as WikiPron has it (ceapă [tʃe̯apə]).
+      if (front_vowel + 1 < n_ && w_[front_vowel] == U'i' && back_or_open(w_[front_vowel + 1]) &&
+          !(marks_[front_vowel] & kNucleus) && !(marks_[front_vowel + 1] & kBreakBefore) &&
+          !(front_vowel + 2 == n_ && w_[front_vowel + 1] == U'u'))
         marks_[front_vowel] |= kSilent;
       unit.front_group = front_vowel < n_;
       units_.push_back(unit);
@@ -390,13 +425,13 @@ class WordPhonemizer {
       Cost single = best_[p];
       ++single.syllables;
       if (p > 0 && (c == U'i' || c == U'u') && !(marks_[run_[p]] & kNucleus)) ++single.lone_weak;
-      relax(p, 1, single, nullptr);
+      if (!(marks_[run_[p]] & kForcedSemivowel)) relax(p, 1, single, nullptr);
       for (const Group& g : t_.groups_starting(c)) {
         const std::size_t len = g.letters.size();
         if (p + len > m || !fits(g, p)) continue;
         // iu is rising at the start of a word or after a vowel (iute, aiurea), falling after a
         // consonant (fiu).
-        if (g.letters == U"iu" && (p == 0 && after_consonant) != g.falling) continue;
+        if (g.letters == U"iu" && !(marks_[run_[p]] & kForcedSemivowel) && (p == 0 && after_consonant) != g.falling) continue;
         if (p == 0 && after_consonant && !hiatus_allowed_after_consonant(g)) continue;
         if (g.splits_before_consonant && consonant_at(run_[p + len - 1] + 1)) continue;
         Cost cost = best_[p];
@@ -426,6 +461,7 @@ class WordPhonemizer {
   // syllable (piatră, fier, viață); later in the word it is hiatus (a-bre-vi-at, a-me-li-o-rat,
   // ac-ți-o-na). u + a is hiatus after any consonant (ac-tu-al, nu-an-ță).
   bool hiatus_allowed_after_consonant(const Group& g) const {
+    if (marks_[run_[0]] & kForcedSemivowel) return true;  // a rule asked for this diphthong
     // The e/i of ce ci ge gi always leans on its vowel: ni-cio-da-tă, pi-cior, a-ceas-ta.
     if (run_[0] == front_group_vowel()) return true;
     const bool first_syllable = !spoken_vowel_before(run_[0]);
@@ -454,6 +490,7 @@ class WordPhonemizer {
       if (w_[letter] != g.letters[k]) return false;
       if (k > 0 && (marks_[letter] & kBreakBefore)) return false;
       if (g.roles[k] == Role::Semivowel && (marks_[letter] & kNucleus)) return false;
+      if (g.roles[k] == Role::Nucleus && (marks_[letter] & kForcedSemivowel)) return false;
     }
     return true;
   }
