@@ -43,13 +43,17 @@ int phonemize_lines(bool json) {
       if (json) {
         out = rovis::utterance_to_json(u);
       } else {
-        std::string syllables, ipa;
-        for (const auto& w : u.words) {
-          if (!syllables.empty()) syllables += ' ', ipa += ' ';
-          syllables += rovis::syllables_text(u, w);
-          ipa += rovis::ipa_text(u, w);
+        out = line;
+        out += '\t';
+        for (std::size_t k = 0; k < u.words.size(); ++k) {
+          if (k > 0) out += ' ';
+          rovis::append_syllables_text(out, u, u.words[k]);
         }
-        out = line + '\t' + syllables + '\t' + ipa;
+        out += '\t';
+        for (std::size_t k = 0; k < u.words.size(); ++k) {
+          if (k > 0) out += ' ';
+          rovis::append_ipa_text(out, u, u.words[k]);
+        }
       }
     } catch (const rovis::InputError& e) {
       std::fprintf(stderr, "rovis: line %zu: %s\n", line_number, e.what());

@@ -54,18 +54,27 @@ struct RuleToken {  // one position of a syllable_rules.tsv pattern
 struct SyllableRule {
   std::vector<RuleToken> tokens;
   bool at_start = false, at_end = false;
+  std::size_t anchor = 0;  // position of the first literal letter, used to find candidates fast
 };
 
 class Tables {
  public:
   Tables() {
     load_letters();
+    // Romanian letters all lie below U+0250: a flat index avoids hashing in the hot loop.
+    for (const auto& [c, sound] : letters_)
+      if (c < kFlat) flat_letters_[c] = &sound;
     load_groups();
     load_rules();
     load_consonant_groups();
+    for (const auto& [c, rules] : rules_by_letter_)
+      if (c < kFlat) flat_rules_[c] = &rules;
+    for (const auto& [c, groups] : groups_)
+      if (c < kFlat) flat_groups_[c] = &groups;
   }
 
   const LetterSound* letter(char32_t c) const {
+    if (c < kFlat) return flat_letters_[c];
     const auto found = letters_.find(c);
     return found == letters_.end() ? nullptr : &found->second;
   }
@@ -79,10 +88,22 @@ class Tables {
   }
   const std::vector<Group>& groups_starting(char32_t c) const {
     static const std::vector<Group> none;
+    if (c < kFlat) return flat_groups_[c] ? *flat_groups_[c] : none;
     const auto found = groups_.find(c);
     return found == groups_.end() ? none : found->second;
   }
   const std::vector<SyllableRule>& rules() const { return rules_; }
+  // The rules whose first plain letter is `c`.
+  // The rules anchored at the word's end whose last letter is `c`.
+  const std::vector<std::size_t>* end_rules_with_letter(char32_t c) const {
+    const auto found = end_rules_by_letter_.find(c);
+    return found == end_rules_by_letter_.end() ? nullptr : &found->second;
+  }
+  const std::vector<std::size_t>* rules_with_letter(char32_t c) const {
+    if (c < kFlat) return flat_rules_[c];
+    const auto found = rules_by_letter_.find(c);
+    return found == rules_by_letter_.end() ? nullptr : &found->second;
+  }
   bool is_onset(char32_t a, char32_t b) const { return onsets_.count(std::u32string{a, b}) != 0; }
   // Where a consonant group splits, counted in letters from its start; 0 if no rule.
   std::size_t split_point(std::u32string_view cluster) const {
@@ -207,6 +228,16 @@ class Tables {
         rule.tokens.push_back(std::move(token));
       }
       if (rule.tokens.empty() || pending_break) throw DataError(file, row.line, "a pattern cannot be empty or end in '-'");
+      const auto literal = std::find_if(rule.tokens.begin(), rule.tokens.end(),
+                                        [](const RuleToken& t) { return t.kind == RuleToken::Kind::Letter; });
+      if (literal == rule.tokens.end()) throw DataError(file, row.line, "a pattern needs at least one plain letter");
+      rule.anchor = static_cast<std::size_t>(literal - rule.tokens.begin());
+      // Rules anchored at the end are looked up by the word's last letter (when their last
+      // position is a plain letter); the others by their first plain letter.
+      if (rule.at_end && rule.tokens.back().kind == RuleToken::Kind::Letter)
+        end_rules_by_letter_[rule.tokens.back().letter].push_back(rules_.size());
+      else
+        rules_by_letter_[literal->letter].push_back(rules_.size());
       rules_.push_back(std::move(rule));
     }
   }
@@ -232,10 +263,16 @@ class Tables {
     std::sort(splits_.begin(), splits_.end(), [](const auto& a, const auto& b) { return a.first.size() > b.first.size(); });
   }
 
+  static constexpr char32_t kFlat = 0x250;
   std::unordered_map<char32_t, LetterSound> letters_;
+  std::array<const LetterSound*, kFlat> flat_letters_{};
+  std::array<const std::vector<std::size_t>*, kFlat> flat_rules_{};
+  std::array<const std::vector<Group>*, kFlat> flat_groups_{};
   std::unordered_map<char32_t, std::string_view> digraphs_;
   std::unordered_map<char32_t, std::vector<Group>> groups_;
   std::vector<SyllableRule> rules_;
+  std::unordered_map<char32_t, std::vector<std::size_t>> rules_by_letter_;
+  std::unordered_map<char32_t, std::vector<std::size_t>> end_rules_by_letter_;
   std::unordered_set<std::u32string> onsets_;
   std::vector<std::pair<std::u32string, std::size_t>> splits_;
   std::unordered_set<std::string> interned_;
@@ -303,22 +340,29 @@ class WordPhonemizer {
     return false;
   }
 
+  // Each letter of the word looks up the rules that have it as their first plain letter; the
+  // word's last letter looks up the rules anchored at the end.
   void apply_rules() {
-    for (const auto& rule : t_.rules()) {
-      const std::size_t m = rule.tokens.size();
-      if (m > n_) continue;
-      const std::size_t first = rule.at_end ? n_ - m : 0;
-      const std::size_t last = rule.at_start ? 0 : n_ - m;
-      for (std::size_t start = first; start <= last; ++start) {
-        bool match = true;
-        for (std::size_t k = 0; k < m && match; ++k) match = matches(rule.tokens[k], start + k);
-        if (!match) continue;
-        for (std::size_t k = 0; k < m; ++k) {
-          if (rule.tokens[k].break_before) marks_[start + k] |= kBreakBefore;
-          if (rule.tokens[k].nucleus) marks_[start + k] |= kNucleus;
-          if (rule.tokens[k].semivowel) marks_[start + k] |= kForcedSemivowel;
-        }
-      }
+    for (std::size_t j = 0; j < n_; ++j)
+      if (const auto* candidates = t_.rules_with_letter(w_[j]))
+        for (std::size_t r : *candidates) try_rule(t_.rules()[r], j, t_.rules()[r].anchor);
+    if (n_ > 0)
+      if (const auto* candidates = t_.end_rules_with_letter(w_[n_ - 1]))
+        for (std::size_t r : *candidates) try_rule(t_.rules()[r], n_ - 1, t_.rules()[r].tokens.size() - 1);
+  }
+
+  // Tries `rule` with its token number `offset` at letter `at`.
+  void try_rule(const SyllableRule& rule, std::size_t at, std::size_t offset) {
+    const std::size_t m = rule.tokens.size();
+    if (at < offset || at - offset + m > n_) return;
+    const std::size_t start = at - offset;
+    if ((rule.at_start && start != 0) || (rule.at_end && start + m != n_)) return;
+    for (std::size_t k = 0; k < m; ++k)
+      if (!matches(rule.tokens[k], start + k)) return;
+    for (std::size_t k = 0; k < m; ++k) {
+      if (rule.tokens[k].break_before) marks_[start + k] |= kBreakBefore;
+      if (rule.tokens[k].nucleus) marks_[start + k] |= kNucleus;
+      if (rule.tokens[k].semivowel) marks_[start + k] |= kForcedSemivowel;
     }
   }
 
@@ -663,21 +707,29 @@ Utterance phonemize(const NormalizedText& text) {
 
 Utterance phonemize(std::string_view utf8) { return phonemize(normalize_text(utf8)); }
 
-std::string syllables_text(const Utterance& u, const Word& w) {
-  std::u32string out;
+void append_syllables_text(std::string& out, const Utterance& u, const Word& w) {
   for (std::uint32_t s = w.syllables_begin; s < w.syllables_end; ++s) {
-    if (s > w.syllables_begin) out.push_back(U'-');
-    out.append(u.syllable_letters(u.syllables[s]));
+    if (s > w.syllables_begin) out += '-';
+    append_utf8(out, u.syllable_letters(u.syllables[s]));
   }
-  return to_utf8(out);
 }
 
-std::string ipa_text(const Utterance& u, const Word& w) {
-  std::string out;
+void append_ipa_text(std::string& out, const Utterance& u, const Word& w) {
   for (std::uint32_t p = w.phonemes_begin; p < w.phonemes_end; ++p) {
     if (p > w.phonemes_begin) out += ' ';
     out += u.phonemes[p].ipa;
   }
+}
+
+std::string syllables_text(const Utterance& u, const Word& w) {
+  std::string out;
+  append_syllables_text(out, u, w);
+  return out;
+}
+
+std::string ipa_text(const Utterance& u, const Word& w) {
+  std::string out;
+  append_ipa_text(out, u, w);
   return out;
 }
 

@@ -33,6 +33,7 @@ struct MarkupTables {
   std::vector<std::pair<std::u32string, std::string>> all_names;  // for "did you mean"
   std::unordered_map<char32_t, PunctuationRule> punctuation;
   std::vector<std::pair<std::u32string, std::string>> abbreviations;  // longest first
+  std::unordered_map<char32_t, std::vector<std::size_t>> abbreviations_by_first;  // indices, longest first
 };
 
 std::u32string to_u32(std::string_view utf8) {
@@ -85,6 +86,7 @@ MarkupTables load_markup_tables() {
   }
   std::stable_sort(t.abbreviations.begin(), t.abbreviations.end(),
                    [](const auto& a, const auto& b) { return a.first.size() > b.first.size(); });
+  for (std::size_t i = 0; i < t.abbreviations.size(); ++i) t.abbreviations_by_first[t.abbreviations[i].first[0]].push_back(i);
   return t;
 }
 
@@ -404,7 +406,10 @@ class ScriptParser {
 
   bool match_abbreviation() {
     if (previous_is_word_char()) return false;
-    for (const auto& [abbreviation, words] : t_.abbreviations) {
+    const auto candidates = t_.abbreviations_by_first.find(code(at_));
+    if (candidates == t_.abbreviations_by_first.end()) return false;
+    for (std::size_t index : candidates->second) {
+      const auto& [abbreviation, words] = t_.abbreviations[index];
       if (at_ + abbreviation.size() > units_.size()) continue;
       bool same = true;
       for (std::size_t k = 0; k < abbreviation.size() && same; ++k) same = code(at_ + k) == abbreviation[k];
@@ -533,7 +538,7 @@ class ScriptParser {
         else for (std::size_t k = zeros; k < decimals.size(); ++k) append(cardinal_words(static_cast<std::uint64_t>(decimals[k]) - '0'));
       }
       if (code(at_) == U'%' || (is_space(code(at_)) && code(at_ + 1) == U'%')) {
-        at_ += code(at_) == U'%' ? 1 : 2;
+        at_ += code(at_) == U'%' ? std::size_t{1} : std::size_t{2};
         append(number_phrase("percent"));
       }
     }

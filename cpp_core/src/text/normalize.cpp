@@ -62,13 +62,21 @@ std::u32string compose_cluster(std::string_view cluster) {
 
 }  // namespace
 
-std::string to_utf8(std::u32string_view codes) {
-  std::string out;
+void append_utf8(std::string& out, std::u32string_view codes) {
   utf8proc_uint8_t buffer[4];
   for (char32_t code : codes) {
+    if (code < 0x80) {
+      out += static_cast<char>(code);
+      continue;
+    }
     const auto length = utf8proc_encode_char(static_cast<Codepoint>(code), buffer);
     out.append(reinterpret_cast<const char*>(buffer), static_cast<std::size_t>(length));
   }
+}
+
+std::string to_utf8(std::u32string_view codes) {
+  std::string out;
+  append_utf8(out, codes);
   return out;
 }
 
@@ -81,9 +89,19 @@ std::string NormalizedText::utf8() const {
 NormalizedText normalize_text(std::string_view utf8) {
   NormalizedText result{std::string(utf8), {}};
   const auto chars = decode_utf8(utf8);
+  result.units.reserve(chars.size());
   utf8proc_int32_t state = 0;
   std::size_t cluster_begin = 0;
   for (std::size_t i = 1; i <= chars.size(); ++i) {
+    // Fast path: below U+0300 every character is already NFC and none combines with a
+    // neighbour, so a pair of them is always a cluster boundary (but CR LF, one cluster).
+    const Codepoint here = chars[i - 1].code;
+    if (i - 1 == cluster_begin && here < 0x300 && (i == chars.size() || (chars[i].code < 0x300 && !(here == '\r' && chars[i].code == '\n')))) {
+      result.units.push_back({comma_below(static_cast<char32_t>(here)), {cluster_begin, i}});
+      cluster_begin = i;
+      state = 0;
+      continue;
+    }
     const bool boundary = i == chars.size() || utf8proc_grapheme_break_stateful(chars[i - 1].code, chars[i].code, &state);
     if (!boundary) continue;
     const std::size_t byte_end = i == chars.size() ? utf8.size() : chars[i].byte;

@@ -57,5 +57,8 @@ Utterance phonemize(const NormalizedText& text);
 // One word's syllables joined by "-" and its IPA segments joined by spaces, for the CLI and tests.
 std::string syllables_text(const Utterance& u, const Word& w);
 std::string ipa_text(const Utterance& u, const Word& w);
+// The same, appended to `out` without temporary strings (the CLI's hot loop).
+void append_syllables_text(std::string& out, const Utterance& u, const Word& w);
+void append_ipa_text(std::string& out, const Utterance& u, const Word& w);
 
 }  // namespace rovis

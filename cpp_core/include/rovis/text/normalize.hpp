@@ -28,6 +28,7 @@ struct NormalizedText {
 
 // Encodes code points as UTF-8.
 std::string to_utf8(std::u32string_view codes);
+void append_utf8(std::string& out, std::u32string_view codes);
 
 // Validates UTF-8 (an InputError names the first bad byte), composes to NFC with utf8proc, one
 // grapheme cluster at a time so every unit keeps its span, and turns the cedilla letters
