@@ -305,10 +305,18 @@ class WordPhonemizer {
  public:
   explicit WordPhonemizer(Tables& t) : t_(t) {}
 
+  // `after_a`: the previous word is the infinitive particle "a" (a citi, pentru a vorbi).
   void run(Utterance& u, std::uint32_t word_index, std::u32string_view w, const std::uint8_t* flags,
-           const Span* spans, std::uint32_t letters_offset) {
+           const Span* spans, std::uint32_t letters_offset, bool after_a) {
+    after_infinitive_particle_ = after_a;
     n_ = w.size();
-    w_ = w;
+    // y behaves as i in every group and rule (yoga = io-ga); only the final-i rule tells them
+    // apart (hobby keeps its vowel).
+    canonical_.assign(w.begin(), w.end());
+    std::replace(canonical_.begin(), canonical_.end(), U'y', U'i');
+    w_ = canonical_;
+    original_last_ = n_ > 0 ? w[n_ - 1] : U'\0';
+    flags_ = flags;
     marks_.assign(n_, 0);
     vowel_.resize(n_);
     for (std::size_t i = 0; i < n_; ++i) {
@@ -358,7 +366,7 @@ class WordPhonemizer {
     const std::size_t start = at - offset;
     if ((rule.at_start && start != 0) || (rule.at_end && start + m != n_)) return;
     for (std::size_t k = 0; k < m; ++k)
-      if (!matches(rule.tokens[k], start + k)) return;
+      if (!matches(rule.tokens[k], start + k) || (k > 0 && (flags_[start + k] & kLetterAfterHyphen))) return;
     for (std::size_t k = 0; k < m; ++k) {
       if (rule.tokens[k].break_before) marks_[start + k] |= kBreakBefore;
       if (rule.tokens[k].nucleus) marks_[start + k] |= kNucleus;
@@ -417,7 +425,8 @@ class WordPhonemizer {
   // lupi, plopi, ochi, faci: a single final i after a consonant is [ʲ], unless it is the word's
   // only vowel (zi, și) or a rule or accent makes it a nucleus.
   void mark_final_i() {
-    if (n_ < 2 || w_[n_ - 1] != U'i' || !consonant_at(n_ - 2) || (marks_[n_ - 1] & kNucleus)) return;
+    if (n_ < 2 || original_last_ != U'i' || !consonant_at(n_ - 2) || (marks_[n_ - 1] & kNucleus)) return;
+    if (after_infinitive_particle_) return;  // a citi, a vorbi: the infinitive's i is a vowel
     for (std::size_t i = 0; i + 1 < n_; ++i)
       if (vowel_[i] && !(marks_[i] & kSilent)) {
         marks_[n_ - 1] |= kFinalI;
@@ -511,7 +520,7 @@ class WordPhonemizer {
     const bool first_syllable = !spoken_vowel_before(run_[0]);
     const char32_t first = g.letters[0];
     if (first == U'i' && g.roles[0] == Role::Semivowel) return first_syllable;
-    if (first == U'u' && g.roles[0] == Role::Semivowel) return false;
+    if (first == U'u' && g.roles[0] == Role::Semivowel) return run_[0] > 0 && w_[run_[0] - 1] == U'q';  // qua = kwa
     return true;
   }
 
@@ -628,6 +637,12 @@ class WordPhonemizer {
       // The consonant before a non-syllabic final i (or before its silent-free i in ochi) is palatalized.
       const bool palatal = unit.end + 1 == n_ && (marks_[n_ - 1] & kFinalI);
       const std::size_t end = palatal ? n_ : unit.end;
+      // A doubled consonant letter is one sound (watt, hobby, andorran), but nn is two (înnoi).
+      if (k > 0 && !units_[k - 1].vowel && units_[k - 1].ipa2.empty() && unit.ipa2.empty() &&
+          unit.ipa == units_[k - 1].ipa && w_[unit.begin] != U'n' && !palatal) {
+        u.phonemes.back().source.end = spans[unit.end - 1].end;
+        continue;
+      }
       if (unit.ipa2.empty()) {
         push(palatal ? t_.palatalized(unit.ipa) : unit.ipa, PhonemeClass::Consonant, unit.begin, end);
       } else {
@@ -642,7 +657,11 @@ class WordPhonemizer {
   };
 
   Tables& t_;
+  std::u32string canonical_;
   std::u32string_view w_;
+  char32_t original_last_ = 0;
+  bool after_infinitive_particle_ = false;
+  const std::uint8_t* flags_ = nullptr;
   std::size_t n_ = 0;
   std::vector<std::uint8_t> marks_;
   std::vector<bool> vowel_;
@@ -696,8 +715,10 @@ Utterance phonemize(const NormalizedText& text) {
     w.syllables_begin = static_cast<std::uint32_t>(u.syllables.size());
     w.phonemes_begin = static_cast<std::uint32_t>(u.phonemes.size());
     const auto index = static_cast<std::uint32_t>(u.words.size());
+    const bool after_a = !u.words.empty() && u.words.back().token + 1 == k &&
+                         u.script.word(u.script.tokens[u.words.back().token]) == U"a";
     word_phonemizer.run(u, index, u.script.word(token), u.script.letter_flags.data() + token.letters_begin,
-                        u.script.letter_spans.data() + token.letters_begin, token.letters_begin);
+                        u.script.letter_spans.data() + token.letters_begin, token.letters_begin, after_a);
     w.syllables_end = static_cast<std::uint32_t>(u.syllables.size());
     w.phonemes_end = static_cast<std::uint32_t>(u.phonemes.size());
     u.words.push_back(w);

@@ -462,6 +462,7 @@ class ScriptParser {
     token.kind = TokenKind::Word;
     token.letters_begin = static_cast<std::uint32_t>(script_.letters.size());
     const std::size_t begin = at_;
+    std::uint8_t pending_flags = 0;
     while (at_ < units_.size()) {
       const char32_t c = code(at_);
       if (is_letter(c)) {
@@ -469,7 +470,8 @@ class ScriptParser {
         const char32_t plain = base_letter(strip_acute(lower(c), accented));
         script_.letters.push_back(plain);
         script_.letter_spans.push_back(units_[at_].source);
-        script_.letter_flags.push_back(accented ? kLetterAccented : 0);
+        script_.letter_flags.push_back(static_cast<std::uint8_t>((accented ? kLetterAccented : 0) | pending_flags));
+        pending_flags = 0;
         ++at_;
       } else if (is_combining(c)) {  // a combining acute after a vowel (î́) marks it too
         if (c == U'\u0301' && !script_.letter_flags.empty()) script_.letter_flags.back() |= kLetterAccented;
@@ -477,6 +479,7 @@ class ScriptParser {
         ++at_;
       } else if ((is_hyphen(c) || c == U'\'' || c == U'’') && is_letter(code(at_ + 1))) {
         ++at_;  // s-a, într-o, dă-mi: one phonological word
+        if (is_hyphen(c)) pending_flags = kLetterAfterHyphen;
       } else {
         break;
       }

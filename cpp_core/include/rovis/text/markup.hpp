@@ -43,7 +43,8 @@ struct Token {
 };
 
 // Flags per letter of Script::letters.
-inline constexpr std::uint8_t kLetterAccented = 1;  // written with an acute accent: syllabic, stressed
+inline constexpr std::uint8_t kLetterAccented = 1;     // written with an acute accent: syllabic, stressed
+inline constexpr std::uint8_t kLetterAfterHyphen = 2;  // first letter after the hyphen of s-a, mi-a
 
 struct Script {
   std::u32string letters;                  // the words' letters: lower case, accents removed
