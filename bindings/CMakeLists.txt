@@ -1,6 +1,6 @@
 # The native module _rovis, placed inside the pure-Python package `rovis` in build/python/.
 pybind11_add_module(_rovis MODULE
-  module.cpp declare_errors.cpp declare_text.cpp declare_tracks.cpp declare_deform.cpp)
+  module.cpp declare_errors.cpp declare_text.cpp declare_phonology.cpp declare_tracks.cpp declare_deform.cpp)
 target_link_libraries(_rovis PRIVATE rovis::io rovis::deform)
 rovis_set_warnings(_rovis)
 # pybind11's own headers trip -Wold-style-cast/-Wconversion; they are not ours to fix.

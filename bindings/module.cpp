@@ -10,6 +10,7 @@ PYBIND11_MODULE(_rovis, m) {
   m.attr("__version__") = std::string(rovis::version());
   rovis::bindings::declare_errors(m);
   rovis::bindings::declare_text(m);
+  rovis::bindings::declare_phonology(m);
   rovis::bindings::declare_tracks(m);
   rovis::bindings::declare_deform(m);
 }

@@ -37,9 +37,9 @@ def main():
         return 1
     print(f"Blender {bpy.app.version_string}, add-on {os.path.dirname(rovis_blender.__file__)}")
     print(logic.format_summary(summary))
-    path = os.path.join(args.out, "core_letters.json")
+    path = os.path.join(args.out, "phonemes.json")
     with open(path, "w", encoding="utf-8") as f:
-        f.write(core.letters_to_json(args.text))
+        f.write(core.phonemize(args.text).to_json())
     print(f"wrote {path}")
     return 0
 

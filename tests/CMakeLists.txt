@@ -13,13 +13,16 @@ foreach(stage core text phonology coarticulation tracks deform io)
   gtest_discover_tests(${stage}_test TEST_PREFIX "cpp." PROPERTIES LABELS cpp DISCOVERY_TIMEOUT 60)
 endforeach()
 target_link_libraries(io_test PRIVATE nlohmann_json::nlohmann_json)
+# The front end's tables: markup (text stage) and syllables/phonemes (phonology stage).
+target_sources(text_test PRIVATE cpp/markup_test.cpp)
+target_sources(phonology_test PRIVATE cpp/phonemize_test.cpp)
 
 set(pytest ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider)
-foreach(file python/test_bindings.py addon/test_logic.py)
+foreach(file python/test_bindings.py python/test_cli.py addon/test_logic.py)
   get_filename_component(name "${file}" NAME_WE)
   add_test(NAME python.${name} COMMAND ${pytest} "${CMAKE_CURRENT_SOURCE_DIR}/${file}")
   set_tests_properties(python.${name} PROPERTIES LABELS python
-    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${PROJECT_SOURCE_DIR}/blender_addon")
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${PROJECT_SOURCE_DIR}/blender_addon;ROVIS_CLI=$<TARGET_FILE:rovis_cli>")
 endforeach()
 add_test(NAME python.example_describe_text
   COMMAND ${Python_EXECUTABLE} "${PROJECT_SOURCE_DIR}/examples/describe_text.py" "Bună ziua, țară!")

@@ -5,18 +5,25 @@ import rovis
 from rovis_blender import logic
 
 
-def test_describe_text_counts_letter_classes():
+def test_describe_text_counts_phoneme_classes():
     summary = logic.describe_text(rovis, "Bună ziua!")
-    assert (summary.vowels, summary.consonants, summary.other) == (5, 3, 2)
-    assert summary.normalized == "Bună ziua!"
+    # b u n ə | z i w a: 4 vowels... u ə i a, one semivowel w, three consonants b n z
+    assert (summary.vowels, summary.semivowels, summary.consonants) == (4, 1, 3)
+    assert summary.words == [("bună", "bu-nă", "b u n ə"), ("ziua", "zi-ua", "z i w a")]
     assert summary.core_version == rovis.__version__
+
+
+def test_summary_lists_emotions_pauses_and_warnings():
+    summary = logic.describe_text(rovis, "<vesel> Ce faci? <vesel> 😀")
+    assert summary.events == ["happy starts (1)", "pause 0.45 s (question)", "happy ends"]
+    assert len(summary.warnings) == 1 and summary.warnings[0].startswith("1:26 ")
 
 
 def test_format_summary_first_line_fits_a_status_bar():
     lines = logic.format_summary(logic.describe_text(rovis, "Ce mai faci?")).splitlines()
-    assert lines[0].startswith(f"RoVis {rovis.__version__}:")
+    assert lines[0].startswith(f"RoVis {rovis.__version__}: 3 words")
     assert len(lines[0]) < 100
-    assert lines[2] == "classes:    CV.CVV.CVCV."
+    assert lines[2] == "syllables:  ce mai faci"
 
 
 def test_importing_the_logic_needs_no_bpy():
@@ -27,4 +34,4 @@ def test_importing_the_logic_needs_no_bpy():
 
 def test_bad_text_raises_input_error_for_the_operator_to_report():
     with pytest.raises(rovis.InputError):
-        logic.describe_text(rovis, b"Bun\xe3 ziua")  # Latin-1 bytes, not UTF-8
+        logic.describe_text(rovis, "<vesle> Bună")

@@ -61,3 +61,36 @@ def test_blend_shapes_matches_equation_4():
 def test_blend_shapes_names_the_bad_argument():
     with pytest.raises(ValueError, match="targets must have shape"):
         rovis.blend_shapes(np.zeros((3, 3)), np.zeros((1, 4, 3)), [1.0])
+
+
+def test_phonemize_returns_words_syllables_and_phonemes():
+    u = rovis.phonemize("Croitorul coase.")
+    first = u.words[0]
+    assert first.text == "croitorul"
+    assert first.syllables == ["cro", "i", "to", "rul"]
+    assert [p.phoneme_class for p in first.phonemes[:3]] == ["consonant", "consonant", "vowel"]
+    assert (first.begin, first.end) == (0, 9)
+    pause = u.phonemes[-1]
+    assert (pause.phoneme_class, pause.cue) == ("pause", "sentence")
+
+
+def test_phonemize_reports_events_and_skipped_symbols():
+    u = rovis.phonemize("<trist 0.5> Azi a plouat <trist> 😀")
+    kinds = [(e.kind, e.emotion) for e in u.events]
+    assert kinds == [("emotion_start", "sad"), ("emotion_end", "sad")]
+    assert u.events[0].intensity == pytest.approx(0.5)
+    assert len(u.diagnostics) == 1 and u.diagnostics[0].column == 34
+
+
+def test_phonemize_errors_carry_line_and_column():
+    with pytest.raises(rovis.InputError) as caught:
+        rovis.phonemize("Bună ziua\nși <trsit> acum")
+    assert (caught.value.line, caught.value.column) == (2, 4)
+    assert "did you mean <trist>?" in str(caught.value)
+
+
+def test_utterance_json_matches_the_objects():
+    u = rovis.phonemize("Bună ziua!")
+    doc = json.loads(u.to_json())
+    assert [w["syllables"] for w in doc["words"]] == [w.syllables for w in u.words]
+    assert doc["events"][0]["cue"] == "exclamation"

@@ -6,34 +6,49 @@ from dataclasses import dataclass, field
 class TextSummary:
     core_version: str
     normalized: str
+    words: list = field(default_factory=list)    # (text, syllables "ca-să", ipa "k a s ə")
+    events: list = field(default_factory=list)   # readable strings: "pause 0.45 s (question)"
+    warnings: list = field(default_factory=list)  # "1:7 skipped a non-speech symbol: ..."
     vowels: int = 0
+    semivowels: int = 0
     consonants: int = 0
-    other: int = 0
-    letters: list = field(default_factory=list)  # (letter, class, begin, end)
 
 
 def describe_text(core, text):
-    """Runs the core's current stages on `text`. Raises core.InputError for unreadable text."""
-    normalized = core.normalize_text(text)
-    summary = TextSummary(core_version=core.__version__, normalized=normalized.text)
-    for letter in core.classify_letters(text):
-        summary.letters.append((letter.letter, letter.letter_class, letter.begin, letter.end))
-        if letter.letter_class == "vowel":
-            summary.vowels += 1
-        elif letter.letter_class == "consonant":
-            summary.consonants += 1
+    """Runs the core's front end on `text`. Raises core.InputError for unreadable text."""
+    utterance = core.phonemize(text)
+    summary = TextSummary(core_version=core.__version__, normalized=core.normalize_text(text).text)
+    for word in utterance.words:
+        summary.words.append((word.text, "-".join(word.syllables), word.ipa))
+        for phoneme in word.phonemes:
+            if phoneme.phoneme_class == "vowel":
+                summary.vowels += 1
+            elif phoneme.phoneme_class == "semivowel":
+                summary.semivowels += 1
+            else:
+                summary.consonants += 1
+    for event in utterance.events:
+        if event.kind == "pause":
+            cue = "" if event.cue == "none" else f" ({event.cue})"
+            summary.events.append(f"pause {event.seconds:g} s{cue}")
+        elif event.kind == "emotion_start":
+            summary.events.append(f"{event.emotion} starts ({event.intensity:g})")
         else:
-            summary.other += 1
+            summary.events.append(f"{event.emotion} ends")
+    summary.warnings = [f"{d.line}:{d.column} {d.message}" for d in utterance.diagnostics]
     return summary
 
 
 def format_summary(summary):
     """A few lines for a terminal or a Blender report; the first line stands alone."""
     lines = [
-        f"RoVis {summary.core_version}: {summary.vowels} vowels, {summary.consonants} consonants, "
-        f"{summary.other} other characters",
+        f"RoVis {summary.core_version}: {len(summary.words)} words, {summary.vowels} vowels, "
+        f"{summary.semivowels} semivowels, {summary.consonants} consonants",
         f"normalized: {summary.normalized}",
+        "syllables:  " + " ".join(s for _, s, _ in summary.words),
+        "phonemes:   " + " | ".join(ipa for _, _, ipa in summary.words),
     ]
-    classes = {"vowel": "V", "consonant": "C", "other": "."}
-    lines.append("classes:    " + "".join(classes[c] for _, c, _, _ in summary.letters))
+    if summary.events:
+        lines.append("events:     " + "; ".join(summary.events))
+    lines += [f"warning:    {w}" for w in summary.warnings]
     return "\n".join(lines)

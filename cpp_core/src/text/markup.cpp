@@ -406,13 +406,14 @@ class ScriptParser {
 
   bool match_abbreviation() {
     if (previous_is_word_char()) return false;
-    const auto candidates = t_.abbreviations_by_first.find(code(at_));
+    const auto candidates = t_.abbreviations_by_first.find(lower(code(at_)));
     if (candidates == t_.abbreviations_by_first.end()) return false;
     for (std::size_t index : candidates->second) {
       const auto& [abbreviation, words] = t_.abbreviations[index];
       if (at_ + abbreviation.size() > units_.size()) continue;
+      // A sentence may start with one: "Dl." matches "dl.".
       bool same = true;
-      for (std::size_t k = 0; k < abbreviation.size() && same; ++k) same = code(at_ + k) == abbreviation[k];
+      for (std::size_t k = 0; k < abbreviation.size() && same; ++k) same = lower(code(at_ + k)) == abbreviation[k];
       if (!same) continue;
       const char32_t after = code(at_ + abbreviation.size());
       if (is_letter(after) || is_digit(after)) continue;

@@ -111,7 +111,9 @@ void below_hundred(std::uint64_t n, Form form, std::vector<std::string>& out) {
   const auto& t = tables();
   if (n < 20) {
     if (form == Form::Counting) out.push_back(t.counting[n]);
-    else if (form == Form::Feminine && n == 1) out.push_back(t.after_tens_feminine[1]);  // una
+    // una: a feminine one, and the one of a compound count (o sută una de mii); a count of
+    // exactly one takes the scale's article instead (o mie, un milion).
+    else if (n == 1) out.push_back(t.after_tens_feminine[1]);
     else out.push_back(t.before_multiple[n]);
     return;
   }
