@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "rovis/deform/blendshape.hpp"
+#include "rovis/phonology/phonemize.hpp"
 #include "rovis/phonology/letter_classes.hpp"
 #include "rovis/text/normalize.hpp"
 #include "rovis/tracks/track.hpp"
@@ -23,6 +24,23 @@ void BM_NormalizeAndClassify(benchmark::State& state) {
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(text.size()));
 }
 BENCHMARK(BM_NormalizeAndClassify)->Arg(1)->Arg(100);
+
+// The whole front end in one call on a running text of about N kilobytes: the issue asks for
+// one megabyte in under a second.
+void BM_PhonemizeKilobytes(benchmark::State& state) {
+  std::string text;
+  while (text.size() < static_cast<std::size_t>(state.range(0)) * 1024) text += dialogue(1);
+  std::size_t words = 0;
+  for (auto _ : state) {
+    const rovis::Utterance u = rovis::phonemize(text);
+    words = u.words.size();
+    benchmark::DoNotOptimize(u.phonemes.data());
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(text.size()));
+  state.counters["words/s"] = benchmark::Counter(static_cast<double>(words) * static_cast<double>(state.iterations()),
+                                                 benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PhonemizeKilobytes)->Arg(64)->Arg(1024)->Unit(benchmark::kMillisecond);
 
 // 40 channels, one occurrence every 80 ms each, one minute at 60 fps.
 void BM_SampleTracks(benchmark::State& state) {

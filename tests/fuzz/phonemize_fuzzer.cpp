@@ -1,0 +1,40 @@
+// libFuzzer target for the whole text pipeline: bytes -> normalize -> markup -> syllables ->
+// phonemes -> JSON. Bad input may only raise InputError; anything else is a bug. Build and run
+// with scripts/fuzz (clang's -fsanitize=fuzzer,address,undefined).
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <string_view>
+
+#include "rovis/core/error.hpp"
+#include "rovis/io/json_export.hpp"
+#include "rovis/phonology/phonemize.hpp"
+
+namespace {
+// The invariants a user relies on: spans inside the text, indices inside their tables.
+void check(const rovis::Utterance& u) {
+  for (const auto& p : u.phonemes) {
+    if (p.source.begin > p.source.end) std::abort();
+    if (p.phoneme_class != rovis::PhonemeClass::Pause && (p.word >= u.words.size() || p.syllable >= u.syllables.size())) std::abort();
+    if (p.ipa.empty()) std::abort();
+  }
+  for (const auto& w : u.words) {
+    if (w.syllables_begin >= w.syllables_end || w.syllables_end > u.syllables.size()) std::abort();
+    if (w.phonemes_end > u.phonemes.size() || w.phonemes_begin > w.phonemes_end) std::abort();
+  }
+  for (const auto& s : u.syllables)
+    if (s.letters_begin >= s.letters_end || s.letters_end > u.script.letters.size()) std::abort();
+}
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  try {
+    const rovis::Utterance u = rovis::phonemize(text);
+    check(u);
+    (void)rovis::utterance_to_json(u);
+  } catch (const rovis::InputError&) {
+    // Bad input is expected; the message must still be printable.
+  }
+  return 0;
+}
