@@ -43,6 +43,11 @@ struct Group {  // diphthongs.tsv
   bool splits_before_consonant = false;
 };
 
+struct WordException {  // words.tsv
+  std::vector<std::size_t> syllable_starts;           // letter index of each syllable
+  std::vector<std::vector<std::string_view>> phonemes;  // per syllable
+};
+
 struct RuleToken {  // one position of a syllable_rules.tsv pattern
   enum class Kind : std::uint8_t { Letter, Consonant, Vowel, Obstruent, NotFrontGroup, Set, NotSet };
   Kind kind = Kind::Letter;
@@ -67,6 +72,7 @@ class Tables {
     load_groups();
     load_rules();
     load_consonant_groups();
+    load_words();
     for (const auto& [c, rules] : rules_by_letter_)
       if (c < kFlat) flat_rules_[c] = &rules;
     for (const auto& [c, groups] : groups_)
@@ -116,6 +122,11 @@ class Tables {
     const auto found = interned_.find(std::string(s));
     if (found != interned_.end()) return *found;
     return *interned_.insert(std::string(s)).first;
+  }
+  const WordException* word_exception(std::u32string_view w) const {
+    if (words_.empty()) return nullptr;
+    const auto found = words_.find(std::u32string(w));
+    return found == words_.end() ? nullptr : &found->second;
   }
   std::string_view palatalized(std::string_view ipa) const {
     const auto found = palatalized_.find(ipa);
@@ -242,6 +253,34 @@ class Tables {
     }
   }
 
+  void load_words() {
+    constexpr std::string_view file = "words.tsv";
+    for (const auto& row : parse_tsv(require_embedded_file(file))) {
+      if (row.fields.size() != 3) throw DataError(file, row.line, "expected: word, syllables, phonemes");
+      const std::u32string word = u32(row.fields[0]);
+      const std::u32string syllables = u32(row.fields[1]);
+      WordException e;
+      e.syllable_starts.push_back(0);
+      std::u32string letters;
+      for (char32_t c : syllables) {
+        if (c == U'-') e.syllable_starts.push_back(letters.size());
+        else letters.push_back(c);
+      }
+      if (letters != word) throw DataError(file, row.line, "the syllables must spell the word");
+      e.phonemes.emplace_back();
+      std::string_view rest = row.fields[2];
+      while (!rest.empty()) {
+        const std::size_t space = rest.find(' ');
+        const std::string_view segment = rest.substr(0, space);
+        if (segment == "-") e.phonemes.emplace_back();
+        else if (!segment.empty()) e.phonemes.back().push_back(intern(segment));
+        rest = space == std::string_view::npos ? std::string_view{} : rest.substr(space + 1);
+      }
+      if (e.phonemes.size() != e.syllable_starts.size()) throw DataError(file, row.line, "one group of phonemes per syllable");
+      words_[word] = std::move(e);
+    }
+  }
+
   void load_consonant_groups() {
     constexpr std::string_view file = "consonant_groups.tsv";
     for (const auto& row : parse_tsv(require_embedded_file(file))) {
@@ -276,6 +315,7 @@ class Tables {
   std::unordered_set<std::u32string> onsets_;
   std::vector<std::pair<std::u32string, std::size_t>> splits_;
   std::unordered_set<std::string> interned_;
+  std::unordered_map<std::u32string, WordException> words_;
   std::unordered_map<std::string_view, std::string_view> palatalized_;
 };
 
@@ -309,6 +349,12 @@ class WordPhonemizer {
   void run(Utterance& u, std::uint32_t word_index, std::u32string_view w, const std::uint8_t* flags,
            const Span* spans, std::uint32_t letters_offset, bool after_a) {
     after_infinitive_particle_ = after_a;
+    if (w.size() <= kLongestException) {
+      if (const WordException* e = t_.word_exception(w)) {
+        emit_exception(u, word_index, *e, spans, letters_offset, static_cast<std::uint32_t>(w.size()));
+        return;
+      }
+    }
     n_ = w.size();
     // y behaves as i in every group and rule (yoga = io-ga); only the final-i rule tells them
     // apart (hobby keeps its vowel).
@@ -486,7 +532,7 @@ class WordPhonemizer {
         // consonant (fiu).
         if (g.letters == U"iu" && !(marks_[run_[p]] & kForcedSemivowel) && (p == 0 && after_consonant) != g.falling) continue;
         if (p == 0 && after_consonant && !hiatus_allowed_after_consonant(g)) continue;
-        if (g.splits_before_consonant && consonant_at(run_[p + len - 1] + 1)) continue;
+        if (g.splits_before_consonant && consonant_at(run_[p + len - 1] + 1) && !forces_semivowel(g, p)) continue;
         Cost cost = best_[p];
         ++cost.syllables;
         cost.falling += g.falling;
@@ -534,6 +580,12 @@ class WordPhonemizer {
   bool spoken_vowel_before(std::size_t letter) const {
     for (std::size_t i = 0; i < letter; ++i)
       if (speaks_vowel(i)) return true;
+    return false;
+  }
+
+  bool forces_semivowel(const Group& g, std::size_t p) const {
+    for (std::size_t k = 0; k < g.letters.size(); ++k)
+      if (marks_[run_[p + k]] & kForcedSemivowel) return true;
     return false;
   }
 
@@ -650,6 +702,37 @@ class WordPhonemizer {
         push(palatal ? t_.palatalized(unit.ipa2) : unit.ipa2, PhonemeClass::Consonant, unit.begin, end);
       }
     }
+  }
+
+  static constexpr std::size_t kLongestException = 12;  // words.tsv holds short words only
+
+  void emit_exception(Utterance& u, std::uint32_t word_index, const WordException& e, const Span* spans,
+                      std::uint32_t letters_offset, std::uint32_t n) {
+    for (std::size_t k = 0; k < e.syllable_starts.size(); ++k) {
+      Syllable s;
+      s.word = word_index;
+      s.letters_begin = letters_offset + static_cast<std::uint32_t>(e.syllable_starts[k]);
+      s.letters_end = letters_offset + (k + 1 < e.syllable_starts.size() ? static_cast<std::uint32_t>(e.syllable_starts[k + 1]) : n);
+      const auto syllable = static_cast<std::uint32_t>(u.syllables.size());
+      u.syllables.push_back(s);
+      for (std::string_view ipa : e.phonemes[k]) {
+        Phoneme p;
+        p.ipa = ipa;
+        p.phoneme_class = class_of(ipa);
+        p.word = word_index;
+        p.syllable = syllable;
+        p.source = {spans[s.letters_begin - letters_offset].begin, spans[s.letters_end - 1 - letters_offset].end};
+        u.phonemes.push_back(p);
+      }
+    }
+  }
+
+  static PhonemeClass class_of(std::string_view ipa) {
+    if (ipa == "j" || ipa == "w" || ipa == "e̯" || ipa == "o̯") return PhonemeClass::Semivowel;
+    static constexpr std::string_view kVowels[] = {"a", "e", "i", "o", "u", "ə", "ɨ"};
+    for (std::string_view v : kVowels)
+      if (ipa == v) return PhonemeClass::Vowel;
+    return PhonemeClass::Consonant;
   }
 
   struct NucleusGroup {
