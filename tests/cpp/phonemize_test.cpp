@@ -128,6 +128,9 @@ const WordCase kVowels[] = {
     {"omului", "o-mu-lui", "o m u l u j", "the genitive -ului ends in a diphthong"},
     {"bănui", "bă-nu-i", "b ə n u i", "verbs in -ui keep the i as a vowel"},
     {"studiu", "stu-diu", "s t u d j u", "-diu is [dju]"},
+    {"aici", "a-ici", "a i tʃʲ", "aici is a-ici (DOOM), not a diphthong"},
+    {"scoică", "scoi-că", "s k o j k ə", "diminutive -ică after a vowel: falling diphthong"},
+    {"treizeci", "trei-zeci", "t r e j z e tʃʲ", "trei keeps its diphthong before a consonant"},
 };
 INSTANTIATE_TEST_SUITE_P(Vowels, Phonemize, testing::ValuesIn(kVowels));
 
@@ -163,6 +166,15 @@ const WordCase kClusters[] = {
     {"handbalist", "hand-ba-list", "h a n d b a l i s t", "ndb splits nd-b"},
 };
 INSTANTIATE_TEST_SUITE_P(Clusters, Phonemize, testing::ValuesIn(kClusters));
+
+// Whole words from words.tsv.
+const WordCase kWords[] = {
+    {"eu", "eu", "j e w", "pronouns starting with e are said with [j] (DOOM orthoepy)"},
+    {"el este", "el es-te", "j e l j e s t e", "el and the forms of a fi: [jel], [ˈjes.te]"},
+    {"Era", "e-ra", "j e r a", "matched after lower-casing"},
+    {"weekend", "wee-kend", "w i k e n d", "an English loan keeps its English vowels"},
+};
+INSTANTIATE_TEST_SUITE_P(Words, Phonemize, testing::ValuesIn(kWords));
 
 // Clitics, numbers and abbreviations become ordinary words.
 const WordCase kPhrases[] = {
