@@ -20,12 +20,6 @@
 namespace rovis {
 namespace {
 
-std::u32string u32(std::string_view utf8) {
-  std::u32string out;
-  for (const auto& unit : normalize_text(utf8).units) out.push_back(unit.code);
-  return out;
-}
-
 // ---------------------------------------------------------------------------------------------
 // Tables
 
@@ -138,7 +132,7 @@ class Tables {
     constexpr std::string_view file = "letters.tsv";
     for (const auto& row : parse_tsv(require_embedded_file(file))) {
       if (row.fields.size() != 5) throw DataError(file, row.line, "expected: letter, class, ipa, semivowel_ipa, ipa_before_e_i");
-      const std::u32string letter = u32(row.fields[0]);
+      const std::u32string letter = to_codes(row.fields[0]);
       auto field = [&](std::size_t i) { return row.fields[i] == "-" ? std::string_view{} : intern(row.fields[i]); };
       if (row.fields[1] == "digraph") {
         if (letter.size() != 2 || letter[1] != U'h') throw DataError(file, row.line, "a digraph is a letter followed by h");
@@ -167,7 +161,7 @@ class Tables {
       if (row.fields.size() == 3 && row.fields[2] != "one" && row.fields[2] != "two")
         throw DataError(file, row.line, "before_consonant is 'one' or 'two'");
       Group g;
-      g.letters = u32(row.fields[0]);
+      g.letters = to_codes(row.fields[0]);
       const std::string_view pattern = row.fields[1];
       if (g.letters.size() < 2 || g.letters.size() > 3 || pattern.size() != g.letters.size())
         throw DataError(file, row.line, "a group has 2 or 3 vowels and one pattern letter each");
@@ -190,7 +184,7 @@ class Tables {
     constexpr std::string_view file = "syllable_rules.tsv";
     for (const auto& row : parse_tsv(require_embedded_file(file))) {
       if (row.fields.size() != 1) throw DataError(file, row.line, "expected one marked pattern per line");
-      const std::u32string text = u32(row.fields[0]);
+      const std::u32string text = to_codes(row.fields[0]);
       SyllableRule rule;
       bool pending_break = false;
       for (std::size_t i = 0; i < text.size(); ++i) {
@@ -257,8 +251,8 @@ class Tables {
     constexpr std::string_view file = "words.tsv";
     for (const auto& row : parse_tsv(require_embedded_file(file))) {
       if (row.fields.size() != 3) throw DataError(file, row.line, "expected: word, syllables, phonemes");
-      const std::u32string word = u32(row.fields[0]);
-      const std::u32string syllables = u32(row.fields[1]);
+      const std::u32string word = to_codes(row.fields[0]);
+      const std::u32string syllables = to_codes(row.fields[1]);
       WordException e;
       e.syllable_starts.push_back(0);
       std::u32string letters;
@@ -285,12 +279,12 @@ class Tables {
     constexpr std::string_view file = "consonant_groups.tsv";
     for (const auto& row : parse_tsv(require_embedded_file(file))) {
       if (row.fields[0] == "onset" && row.fields.size() == 2) {
-        const auto letters = u32(row.fields[1]);
+        const auto letters = to_codes(row.fields[1]);
         if (letters.size() != 2) throw DataError(file, row.line, "an onset is two consonants");
         onsets_.insert(letters);
       } else if (row.fields[0] == "split" && row.fields.size() == 3) {
-        const auto letters = u32(row.fields[1]);
-        const auto marked = u32(row.fields[2]);
+        const auto letters = to_codes(row.fields[1]);
+        const auto marked = to_codes(row.fields[2]);
         const auto dash = marked.find(U'-');
         if (dash == std::u32string::npos || marked.substr(0, dash) + marked.substr(dash + 1) != letters)
           throw DataError(file, row.line, "split must repeat the letters with one '-'");

@@ -36,12 +36,6 @@ struct MarkupTables {
   std::unordered_map<char32_t, std::vector<std::size_t>> abbreviations_by_first;  // indices, longest first
 };
 
-std::u32string to_u32(std::string_view utf8) {
-  std::u32string out;
-  for (const auto& unit : normalize_text(utf8).units) out.push_back(unit.code);
-  return out;
-}
-
 char32_t lower(char32_t c) {
   if (c < 0x80) return (c >= 'A' && c <= 'Z') ? c + 32 : c;
   return static_cast<char32_t>(utf8proc_tolower(static_cast<utf8proc_int32_t>(c)));
@@ -54,7 +48,7 @@ MarkupTables load_markup_tables() {
     const auto id = std::find(kEmotionIds.begin(), kEmotionIds.end(), row.fields[1]);
     if (id == kEmotionIds.end()) throw DataError("emotions.tsv", row.line, "unknown emotion '" + std::string(row.fields[1]) + "'");
     const auto emotion = static_cast<Emotion>(id - kEmotionIds.begin());
-    const std::u32string name = to_u32(row.fields[0]);
+    const std::u32string name = to_codes(row.fields[0]);
     if (!t.emotion_names.emplace(name, emotion).second) throw DataError("emotions.tsv", row.line, "name listed twice");
     t.all_names.emplace_back(name, std::string(row.fields[0]));
     auto& canonical = t.canonical[static_cast<std::size_t>(emotion)];
@@ -67,7 +61,7 @@ MarkupTables load_markup_tables() {
     if (t.canonical[e].empty()) throw DataError("emotions.tsv", 0, "no name for emotion " + std::string(kEmotionIds[e]));
   for (const auto& row : parse_tsv(require_embedded_file("punctuation.tsv"))) {
     if (row.fields.size() != 3) throw DataError("punctuation.tsv", row.line, "expected: mark, pause_seconds, cue");
-    const std::u32string mark = to_u32(row.fields[0]);
+    const std::u32string mark = to_codes(row.fields[0]);
     if (mark.size() != 1) throw DataError("punctuation.tsv", row.line, "a mark is one character");
     PunctuationRule rule;
     const auto [ptr, ec] = std::from_chars(row.fields[1].data(), row.fields[1].data() + row.fields[1].size(), rule.pause);
@@ -82,7 +76,7 @@ MarkupTables load_markup_tables() {
   }
   for (const auto& row : parse_tsv(require_embedded_file("abbreviations.tsv"))) {
     if (row.fields.size() != 2) throw DataError("abbreviations.tsv", row.line, "expected: abbreviation, words");
-    t.abbreviations.emplace_back(to_u32(row.fields[0]), std::string(row.fields[1]));
+    t.abbreviations.emplace_back(to_codes(row.fields[0]), std::string(row.fields[1]));
   }
   std::stable_sort(t.abbreviations.begin(), t.abbreviations.end(),
                    [](const auto& a, const auto& b) { return a.first.size() > b.first.size(); });
@@ -203,12 +197,10 @@ class ScriptParser {
     throw InputError(text_.source, char_bytes_[std::min(c, char_bytes_.size() - 1)], message);
   }
 
-  void warn(std::size_t unit_begin, std::size_t unit_end, const std::string& message) {
-    const std::size_t c = units_[unit_begin].source.begin;
+  void warn(std::size_t unit_index, const std::string& message) {
     Diagnostic d;
     d.message = message;
-    d.where = locate(text_.source, char_bytes_[c]);
-    (void)unit_end;
+    d.where = locate(text_.source, char_bytes_[units_[unit_index].source.begin]);
     script_.diagnostics.push_back(std::move(d));
   }
 
@@ -384,7 +376,7 @@ class ScriptParser {
     }
     std::string snippet;
     for (std::size_t i = begin; i < at_ && i < begin + 40; ++i) snippet += to_utf8(std::u32string(1, code(i)));
-    warn(begin, at_, std::string("skipped ") + what + ": " + snippet);
+    warn(begin, std::string("skipped ") + what + ": " + snippet);
   }
 
   bool starts_with_at(std::size_t i, std::u32string_view prefix) const {

@@ -80,6 +80,12 @@ std::string to_utf8(std::u32string_view codes) {
   return out;
 }
 
+std::u32string to_codes(std::string_view utf8) {
+  std::u32string out;
+  for (const auto& unit : normalize_text(utf8).units) out.push_back(unit.code);
+  return out;
+}
+
 std::string NormalizedText::utf8() const {
   std::u32string codes;
   for (const auto& unit : units) codes.push_back(unit.code);

@@ -26,6 +26,9 @@ struct NormalizedText {
   std::string utf8() const;      // the units, encoded again
 };
 
+// The NFC code points of `utf8` (data files and tests; throws InputError on bad UTF-8).
+std::u32string to_codes(std::string_view utf8);
+
 // Encodes code points as UTF-8.
 std::string to_utf8(std::u32string_view codes);
 void append_utf8(std::string& out, std::u32string_view codes);
