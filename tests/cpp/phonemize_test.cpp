@@ -142,6 +142,8 @@ const WordCase kFinalI[] = {
     {"copii", "co-pii", "k o p i j", "final -ii is [ij]"},
     {"copiii", "co-pi-ii", "k o p i i j", "final -iii is [i.ij]"},
     {"a citi", "a ci-ti", "a tʃ i t i", "after the infinitive particle a, final i is a vowel"},
+    {"voi vorbi", "voi vor-bi", "v o j v o r b i", "after the future auxiliary: a short infinitive"},
+    {"am lupi", "am lupi", "a m l u pʲ", "after another word the plural keeps [ʲ]"},
     {"acri", "a-cri", "a k r i", "after consonant + r, final i is a vowel"},
     {"găsi", "gă-si", "ɡ ə s i", "-si verbs (a plural would be -și)"},
     {"taxi", "ta-xi", "t a k s i", "loan with a stressed final i"},

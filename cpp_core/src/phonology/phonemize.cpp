@@ -67,6 +67,10 @@ class Tables {
     load_rules();
     load_consonant_groups();
     load_words();
+    for (const auto& row : parse_tsv(require_embedded_file("infinitive_markers.tsv"))) {
+      if (row.fields.size() != 1) throw DataError("infinitive_markers.tsv", row.line, "one word per line");
+      infinitive_markers_.insert(to_codes(row.fields[0]));
+    }
     for (const auto& [c, rules] : rules_by_letter_)
       if (c < kFlat) flat_rules_[c] = &rules;
     for (const auto& [c, groups] : groups_)
@@ -116,6 +120,9 @@ class Tables {
     const auto found = interned_.find(std::string(s));
     if (found != interned_.end()) return *found;
     return *interned_.insert(std::string(s)).first;
+  }
+  bool is_infinitive_marker(std::u32string_view w) const {
+    return w.size() <= 4 && infinitive_markers_.count(std::u32string(w)) != 0;
   }
   const WordException* word_exception(std::u32string_view w) const {
     if (words_.empty()) return nullptr;
@@ -310,6 +317,7 @@ class Tables {
   std::vector<std::pair<std::u32string, std::size_t>> splits_;
   std::unordered_set<std::string> interned_;
   std::unordered_map<std::u32string, WordException> words_;
+  std::unordered_set<std::u32string> infinitive_markers_;
   std::unordered_map<std::string_view, std::string_view> palatalized_;
 };
 
@@ -339,7 +347,7 @@ class WordPhonemizer {
  public:
   explicit WordPhonemizer(Tables& t) : t_(t) {}
 
-  // `after_a`: the previous word is the infinitive particle "a" (a citi, pentru a vorbi).
+  // `after_a`: the previous word marks an infinitive (a citi, voi vorbi; infinitive_markers.tsv).
   void run(Utterance& u, std::uint32_t word_index, std::u32string_view w, const std::uint8_t* flags,
            const Span* spans, std::uint32_t letters_offset, bool after_a) {
     after_infinitive_particle_ = after_a;
@@ -793,7 +801,7 @@ Utterance phonemize(const NormalizedText& text) {
     w.phonemes_begin = static_cast<std::uint32_t>(u.phonemes.size());
     const auto index = static_cast<std::uint32_t>(u.words.size());
     const bool after_a = !u.words.empty() && u.words.back().token + 1 == k &&
-                         u.script.word(u.script.tokens[u.words.back().token]) == U"a";
+                         t.is_infinitive_marker(u.script.word(u.script.tokens[u.words.back().token]));
     word_phonemizer.run(u, index, u.script.word(token), u.script.letter_flags.data() + token.letters_begin,
                         u.script.letter_spans.data() + token.letters_begin, token.letters_begin, after_a);
     w.syllables_end = static_cast<std::uint32_t>(u.syllables.size());
