@@ -69,7 +69,15 @@ class Tables {
     load_words();
     for (const auto& row : parse_tsv(require_embedded_file("infinitive_markers.tsv"))) {
       if (row.fields.size() != 1) throw DataError("infinitive_markers.tsv", row.line, "one word per line");
-      infinitive_markers_.insert(to_codes(row.fields[0]));
+      const std::u32string marker = to_codes(row.fields[0]);
+      if (marker.empty()) throw DataError("infinitive_markers.tsv", row.line, "empty word");
+      if (marker[0] < kFlat) marker_first_[marker[0]] = true;
+      longest_marker_ = std::max(longest_marker_, marker.size());
+      infinitive_markers_.insert(marker);
+    }
+    for (const auto& [word, e] : words_) {
+      if (word[0] < kFlat) word_first_[word[0]] = true;
+      longest_word_ = std::max(longest_word_, word.size());
     }
     for (const auto& [c, rules] : rules_by_letter_)
       if (c < kFlat) flat_rules_[c] = &rules;
@@ -122,10 +130,12 @@ class Tables {
     return *interned_.insert(std::string(s)).first;
   }
   bool is_infinitive_marker(std::u32string_view w) const {
-    return w.size() <= 4 && infinitive_markers_.count(std::u32string(w)) != 0;
+    if (w.empty() || w.size() > longest_marker_ || (w[0] < kFlat && !marker_first_[w[0]])) return false;
+    return infinitive_markers_.count(std::u32string(w)) != 0;
   }
+  // Most words start with a letter no exception starts with: that test needs no allocation.
   const WordException* word_exception(std::u32string_view w) const {
-    if (words_.empty()) return nullptr;
+    if (w.empty() || w.size() > longest_word_ || (w[0] < kFlat && !word_first_[w[0]])) return nullptr;
     const auto found = words_.find(std::u32string(w));
     return found == words_.end() ? nullptr : &found->second;
   }
@@ -318,6 +328,8 @@ class Tables {
   std::unordered_set<std::string> interned_;
   std::unordered_map<std::u32string, WordException> words_;
   std::unordered_set<std::u32string> infinitive_markers_;
+  std::array<bool, kFlat> word_first_{}, marker_first_{};
+  std::size_t longest_word_ = 0, longest_marker_ = 0;
   std::unordered_map<std::string_view, std::string_view> palatalized_;
 };
 
@@ -351,11 +363,9 @@ class WordPhonemizer {
   void run(Utterance& u, std::uint32_t word_index, std::u32string_view w, const std::uint8_t* flags,
            const Span* spans, std::uint32_t letters_offset, bool after_a) {
     after_infinitive_particle_ = after_a;
-    if (w.size() <= kLongestException) {
-      if (const WordException* e = t_.word_exception(w)) {
-        emit_exception(u, word_index, *e, spans, letters_offset, static_cast<std::uint32_t>(w.size()));
-        return;
-      }
+    if (const WordException* e = t_.word_exception(w)) {
+      emit_exception(u, word_index, *e, spans, letters_offset, static_cast<std::uint32_t>(w.size()));
+      return;
     }
     n_ = w.size();
     // y behaves as i in every group and rule (yoga = io-ga); only the final-i rule tells them
@@ -515,6 +525,8 @@ class WordPhonemizer {
   void split_run() {
     const std::size_t m = run_.size();
     const bool after_consonant = run_[0] > 0 && !vowel_[run_[0] - 1];
+    run_after_front_group_ = run_[0] == front_group_vowel();
+    run_in_first_syllable_ = !spoken_vowel_before(run_[0]);
     constexpr Cost kNone{~0u, 0, 0};
     best_.assign(m + 1, kNone);
     choice_.assign(m + 1, {});
@@ -564,8 +576,8 @@ class WordPhonemizer {
   bool hiatus_allowed_after_consonant(const Group& g) const {
     if (marks_[run_[0]] & kForcedSemivowel) return true;  // a rule asked for this diphthong
     // The e/i of ce ci ge gi always leans on its vowel: ni-cio-da-tă, pi-cior, a-ceas-ta.
-    if (run_[0] == front_group_vowel()) return true;
-    const bool first_syllable = !spoken_vowel_before(run_[0]);
+    if (run_after_front_group_) return true;
+    const bool first_syllable = run_in_first_syllable_;
     const char32_t first = g.letters[0];
     if (first == U'i' && g.roles[0] == Role::Semivowel) return first_syllable;
     if (first == U'u' && g.roles[0] == Role::Semivowel) return run_[0] > 0 && w_[run_[0] - 1] == U'q';  // qua = kwa
@@ -706,8 +718,6 @@ class WordPhonemizer {
     }
   }
 
-  static constexpr std::size_t kLongestException = 12;  // words.tsv holds short words only
-
   void emit_exception(Utterance& u, std::uint32_t word_index, const WordException& e, const Span* spans,
                       std::uint32_t letters_offset, std::uint32_t n) {
     for (std::size_t k = 0; k < e.syllable_starts.size(); ++k) {
@@ -746,6 +756,7 @@ class WordPhonemizer {
   std::u32string_view w_;
   char32_t original_last_ = 0;
   bool after_infinitive_particle_ = false;
+  bool run_after_front_group_ = false, run_in_first_syllable_ = false;  // of the run being split
   const std::uint8_t* flags_ = nullptr;
   std::size_t n_ = 0;
   std::vector<std::uint8_t> marks_;
