@@ -23,7 +23,7 @@ rovis_stage_library(text SOURCES src/text/normalize.cpp src/text/markup.cpp src/
   LINKS rovis::core PRIVATE_LINKS utf8proc::utf8proc)
 rovis_stage_library(phonology SOURCES src/phonology/letter_classes.cpp src/phonology/phonemize.cpp
   LINKS rovis::text PRIVATE_LINKS utf8proc::utf8proc)
-rovis_stage_library(coarticulation SOURCES src/coarticulation/dominance.cpp LINKS rovis::core)
+rovis_stage_library(coarticulation SOURCES src/coarticulation/dominance.cpp src/coarticulation/inventory.cpp LINKS rovis::core)
 rovis_stage_library(tracks SOURCES src/tracks/track.cpp LINKS rovis::coarticulation)
 rovis_stage_library(deform SOURCES src/deform/blendshape.cpp LINKS rovis::core glm::glm)
 rovis_stage_library(io SOURCES src/io/json_export.cpp

@@ -13,6 +13,8 @@ foreach(stage core text phonology coarticulation tracks deform io)
   gtest_discover_tests(${stage}_test TEST_PREFIX "cpp." PROPERTIES LABELS cpp DISCOVERY_TIMEOUT 60)
 endforeach()
 target_link_libraries(io_test PRIVATE nlohmann_json::nlohmann_json)
+# The inventory test checks the front end's phonemes against the viseme tables.
+target_link_libraries(coarticulation_test PRIVATE rovis::phonology)
 # The front end's tables: markup (text stage) and syllables/phonemes (phonology stage).
 target_sources(text_test PRIVATE cpp/markup_test.cpp)
 target_sources(phonology_test PRIVATE cpp/phonemize_test.cpp)

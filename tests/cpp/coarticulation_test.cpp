@@ -72,3 +72,54 @@ TEST(Validate, RejectsKnotsOutOfOrderAndBadMagnitudes) {
 
 }  // namespace
 }  // namespace rovis
+
+#include "rovis/coarticulation/inventory.hpp"
+
+namespace rovis {
+namespace {
+
+TEST(Inventory, HasThePapersTwentyFiveVisemesAndATongueTrack) {
+  const Inventory& inventory = Inventory::romanian();
+  EXPECT_EQ(inventory.count("viseme"), 25u);
+  EXPECT_GE(inventory.count("tongue"), 10u);
+  for (const auto& channel : inventory.channels()) {
+    SCOPED_TRACE(channel.name);
+    EXPECT_FALSE(channel.articulation.empty()) << "every channel documents its articulation";
+  }
+}
+
+TEST(Inventory, MapsLabialsToTheClosingViseme) {
+  const Inventory& inventory = Inventory::romanian();
+  for (const char* ipa : {"p", "b", "m", "pʲ"}) {
+    SCOPED_TRACE(ipa);
+    const PhonemeTargets* t = inventory.targets(ipa);
+    ASSERT_NE(t, nullptr);
+    EXPECT_EQ(inventory.channels()[t->viseme].name, "viseme.p_b_m");
+    EXPECT_EQ(t->timing_class, "labial");
+  }
+  EXPECT_EQ(inventory.channels()[inventory.targets("t")->tongue].name, "tongue.dental");
+  EXPECT_EQ(inventory.targets("θ"), nullptr);
+}
+
+}  // namespace
+}  // namespace rovis
+
+#include "rovis/phonology/phonemize.hpp"
+
+namespace rovis {
+namespace {
+
+TEST(Inventory, CoversEveryPhonemeTheFrontEndEmits) {
+  // Every letter, group and final-i palatalization the front end knows, in one text.
+  const Utterance u = phonemize(
+      "Ceasul chior ghicește geamul; ochi, unghi, lupi, faci, mergi. Examen, fix, quasar, watt, yoga. "
+      "Șapte țapi jucau hora în zăpadă; ea, ei, eu, oaie, iarnă, două, leoaică, pleoape, câine, râu.");
+  const Inventory& inventory = Inventory::romanian();
+  for (const auto& p : u.phonemes) {
+    if (p.phoneme_class == PhonemeClass::Pause) continue;
+    EXPECT_NE(inventory.targets(p.ipa), nullptr) << "no viseme for " << p.ipa;
+  }
+}
+
+}  // namespace
+}  // namespace rovis
