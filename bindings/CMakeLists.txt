@@ -1,4 +1,9 @@
 # The native module _rovis, placed inside the pure-Python package `rovis` in build/python/.
+# pybind11 would add -flto unless told otherwise; its serial link is the slowest step of a build,
+# and the core is already optimized per library.
+if(NOT DEFINED CMAKE_INTERPROCEDURAL_OPTIMIZATION)
+  set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
+endif()
 pybind11_add_module(_rovis MODULE
   module.cpp declare_errors.cpp declare_text.cpp declare_phonology.cpp declare_tracks.cpp declare_deform.cpp)
 target_link_libraries(_rovis PRIVATE rovis::io rovis::deform)
