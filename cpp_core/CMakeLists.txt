@@ -1,7 +1,6 @@
 # One static library per stage of the data flow (see README.md). Each links only the stages it
 # reads from, so the linker keeps the dependency graph honest:
-#   core <- text <- phonology <- io
-#   core <- coarticulation <- tracks <- io
+#   core <- text <- phonology <- coarticulation <- tracks <- io
 #   core <- deform (GLM)
 function(rovis_stage_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LINKS;PRIVATE_LINKS" ${ARGN})
@@ -23,8 +22,11 @@ rovis_stage_library(text SOURCES src/text/normalize.cpp src/text/markup.cpp src/
   LINKS rovis::core PRIVATE_LINKS utf8proc::utf8proc)
 rovis_stage_library(phonology SOURCES src/phonology/letter_classes.cpp src/phonology/phonemize.cpp
   LINKS rovis::text PRIVATE_LINKS utf8proc::utf8proc)
-rovis_stage_library(coarticulation SOURCES src/coarticulation/dominance.cpp src/coarticulation/inventory.cpp LINKS rovis::core)
-rovis_stage_library(tracks SOURCES src/tracks/track.cpp LINKS rovis::coarticulation)
+rovis_stage_library(coarticulation
+  SOURCES src/coarticulation/dominance.cpp src/coarticulation/inventory.cpp src/coarticulation/timing.cpp
+          src/coarticulation/context_rules.cpp
+  LINKS rovis::phonology)
+rovis_stage_library(tracks SOURCES src/tracks/track.cpp src/tracks/animation.cpp LINKS rovis::coarticulation)
 rovis_stage_library(deform SOURCES src/deform/blendshape.cpp LINKS rovis::core glm::glm)
 rovis_stage_library(io SOURCES src/io/json_export.cpp
   LINKS rovis::tracks rovis::phonology PRIVATE_LINKS nlohmann_json::nlohmann_json)

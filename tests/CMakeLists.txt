@@ -18,6 +18,8 @@ target_link_libraries(coarticulation_test PRIVATE rovis::phonology)
 # The front end's tables: markup (text stage) and syllables/phonemes (phonology stage).
 target_sources(text_test PRIVATE cpp/markup_test.cpp)
 target_sources(phonology_test PRIVATE cpp/phonemize_test.cpp)
+# The engine: timing, context rules and the tracks they make.
+target_sources(tracks_test PRIVATE cpp/engine_test.cpp)
 
 set(pytest ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider)
 foreach(file python/test_bindings.py python/test_cli.py addon/test_logic.py)

@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 
@@ -20,6 +21,9 @@ constexpr std::string_view kUsage =
     "  phonemize [--json]   read UTF-8 lines from stdin; for each, print\n"
     "                       input<TAB>syl-la-bles<TAB>IPA segments separated by spaces\n"
     "                       (--json: one JSON object per line with classes, spans, events)\n"
+    "  tracks [--fps N] [--rate R] [--format json|csv] [--sample] [TEXT]\n"
+    "                       the viseme and tongue tracks of TEXT (or stdin), sampled at N fps\n"
+    "                       (default 24); JSON schema in docs/tracks.md\n"
     "\n"
     "options:\n"
     "  -h, --help     show this help and exit\n"
@@ -65,6 +69,40 @@ int phonemize_lines(bool json) {
   }
   return status;
 }
+int tracks_command(int argc, char** argv) {
+  double fps = 24.0, rate = 1.0;
+  std::string format = "json", text;
+  bool have_text = false;
+  for (int i = 2; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    auto value = [&](const char* name) -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(std::string(name) + " needs a value");
+      return argv[++i];
+    };
+    if (arg == "--fps") fps = std::stod(value("--fps"));
+    else if (arg == "--rate") rate = std::stod(value("--rate"));
+    else if (arg == "--format") format = value("--format");
+    else if (arg == "--sample") continue;
+    else if (arg == "--keys") throw std::invalid_argument("--keys is not available yet; use --sample");
+    else if (arg.starts_with("--")) throw std::invalid_argument("unknown option " + std::string(arg));
+    else {
+      if (have_text) text += ' ';
+      text += arg;
+      have_text = true;
+    }
+  }
+  if (format != "json" && format != "csv") throw std::invalid_argument("--format is json or csv");
+  if (!have_text) {
+    std::string line;
+    while (std::getline(std::cin, line)) text += line + '\n';
+  }
+  const rovis::Utterance u = rovis::phonemize(text);
+  const rovis::Tracks t = rovis::animate(u, rovis::AnimationSettings{rate});
+  const rovis::SampledTracks s = t.sample(fps);
+  const std::string out = format == "json" ? rovis::animation_to_json(t, u, s) + "\n" : rovis::animation_to_csv(s);
+  std::fwrite(out.data(), 1, out.size(), stdout);
+  return 0;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -87,7 +125,11 @@ int main(int argc, char** argv) {
       std::ios::sync_with_stdio(false);
       return phonemize_lines(json);
     }
-  } catch (const rovis::Error& e) {  // a broken data file: say so, never crash
+    if (command == "tracks") return tracks_command(argc, argv);
+  } catch (const std::invalid_argument& e) {  // bad options, also from std::stod
+    std::fprintf(stderr, "rovis %.*s: %s\n", static_cast<int>(command.size()), command.data(), e.what());
+    return 2;
+  } catch (const rovis::Error& e) {  // unreadable text, bad settings, a broken data file
     std::fprintf(stderr, "rovis: %s\n", e.what());
     return 1;
   }

@@ -37,3 +37,27 @@ def test_a_bad_line_is_reported_and_keeps_alignment():
 
 def test_unknown_command_exits_2():
     assert run("frobnicate").returncode == 2
+
+
+def test_tracks_json_follows_the_documented_schema():
+    result = run("tracks", "--fps", "30", "Bună ziua!")
+    assert result.returncode == 0, result.stderr
+    doc = json.loads(result.stdout)
+    frames = int(doc["duration"] * 30 + 1e-9) + 1
+    names = [c["name"] for c in doc["channels"]]
+    assert "viseme.p_b_m" in names and "tongue.dental" in names
+    assert all(c["group"] in ("viseme", "tongue") and len(c["samples"]) == frames for c in doc["channels"])
+    assert [w["text"] for w in doc["timeline"]["words"]] == ["bună", "ziua"]
+    assert doc["timeline"]["words"][0]["span"] == [0, 4]
+    assert doc["timeline"]["phonemes"][-1] == {**doc["timeline"]["phonemes"][-1], "ipa": "_", "word": None}
+    for k in range(frames):  # equation 5 at every frame
+        assert sum(c["samples"][k] for c in doc["channels"] if c["group"] == "viseme") <= 1.0 + 1e-5
+
+
+def test_tracks_csv_and_bad_settings():
+    lines = run("tracks", "--format", "csv", "--fps", "10", "apa").stdout.splitlines()
+    assert lines[0].startswith("time,viseme.sil,viseme.a")
+    assert lines[1].split(",")[0] == "0"
+    assert run("tracks", "--fps", "0", "apa").returncode == 1
+    assert run("tracks", "--rate", "-1", "apa").returncode == 1
+    assert run("tracks", "--bogus", "apa").returncode == 2

@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdio>
+
 namespace rovis {
 std::string tracks_to_json(const SampledTracks& tracks) {
   nlohmann::ordered_json channels = nlohmann::ordered_json::object();
@@ -66,6 +68,51 @@ std::string utterance_to_json(const Utterance& u) {
     diagnostics.push_back({{"message", d.message}, {"line", d.where.line}, {"column", d.where.column}});
   const ordered_json doc{{"words", std::move(words)}, {"events", std::move(events)}, {"diagnostics", std::move(diagnostics)}};
   return doc.dump();
+}
+
+std::string animation_to_json(const Tracks& t, const Utterance& u, const SampledTracks& s) {
+  using nlohmann::ordered_json;
+  auto span = [](const Span& sp) { return ordered_json::array({sp.begin, sp.end}); };
+  ordered_json channels = ordered_json::array();
+  for (std::size_t c = 0; c < t.channels.size(); ++c) {
+    auto samples = ordered_json::array();
+    for (std::size_t f = 0; f < s.frame_count; ++f) samples.push_back(s.at(f, c));
+    channels.push_back({{"name", t.channels[c].name}, {"group", t.channels[c].group}, {"samples", std::move(samples)}});
+  }
+  ordered_json words = ordered_json::array();
+  for (const auto& w : t.words)
+    words.push_back({{"text", to_utf8(u.script.word(u.script.tokens[u.words[w.word].token]))},
+                     {"start", w.start.count()}, {"end", w.end.count()}, {"span", span(u.words[w.word].source)}});
+  ordered_json phonemes = ordered_json::array();
+  for (const auto& p : t.phonemes) {
+    const Phoneme& ph = u.phonemes[p.phoneme];
+    ordered_json j{{"ipa", std::string(ph.ipa)}, {"start", p.start.count()}, {"end", p.end.count()}, {"span", span(ph.source)}};
+    if (ph.phoneme_class == PhonemeClass::Pause) j["word"] = nullptr;
+    else j["word"] = ph.word;
+    phonemes.push_back(std::move(j));
+  }
+  const ordered_json doc{{"fps", s.fps},
+                         {"duration", t.duration.count()},
+                         {"channels", std::move(channels)},
+                         {"timeline", {{"words", std::move(words)}, {"phonemes", std::move(phonemes)}}}};
+  return doc.dump();
+}
+
+std::string animation_to_csv(const SampledTracks& s) {
+  std::string out = "time";
+  for (const auto& c : s.channels) out += "," + c;
+  out += "\n";
+  char number[32];
+  for (std::size_t f = 0; f < s.frame_count; ++f) {
+    std::snprintf(number, sizeof number, "%.6g", static_cast<double>(f) / s.fps);
+    out += number;
+    for (std::size_t c = 0; c < s.channels.size(); ++c) {
+      std::snprintf(number, sizeof number, ",%.5g", static_cast<double>(s.at(f, c)));
+      out += number;
+    }
+    out += "\n";
+  }
+  return out;
 }
 
 }  // namespace rovis

@@ -5,6 +5,7 @@
 
 #include "rovis/phonology/letter_classes.hpp"
 #include "rovis/phonology/phonemize.hpp"
+#include "rovis/tracks/animation.hpp"
 #include "rovis/tracks/track.hpp"
 
 namespace rovis {
@@ -18,5 +19,11 @@ std::string letters_to_json(std::span<const Letter> letters);
 // The whole front end's result: words with syllables and phonemes (class, span, IPA), events
 // (pauses with cues, emotion tags) and diagnostics.
 std::string utterance_to_json(const Utterance& u);
+
+// `rovis tracks --format json` (schema in docs/tracks.md): fps, duration, channels with their
+// group and samples, and the timeline of words and phonemes, times in seconds.
+std::string animation_to_json(const Tracks& t, const Utterance& u, const SampledTracks& s);
+// `--format csv`: a header "time,<channel>..." and one row per frame.
+std::string animation_to_csv(const SampledTracks& s);
 
 }  // namespace rovis

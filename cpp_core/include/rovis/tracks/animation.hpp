@@ -1,0 +1,51 @@
+#pragma once
+// Stage "tracks": the engine's result. Per channel its occurrences (knots, alpha, omega), to be
+// evaluated at any time or sampled at a frame rate, plus a timeline of words and phonemes.
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rovis/coarticulation/timing.hpp"
+#include "rovis/tracks/track.hpp"
+
+namespace rovis {
+
+struct TimedPhoneme {
+  std::uint32_t phoneme = 0;  // index into the utterance's phonemes
+  Seconds start{0.0}, end{0.0};
+};
+
+struct TimedWord {
+  std::uint32_t word = 0;     // index into the utterance's words
+  Seconds start{0.0}, end{0.0};
+};
+
+struct AnimationSettings {
+  double rate = 1.0;  // speech rate factor
+};
+
+class Tracks {
+ public:
+  std::vector<Channel> channels;        // name, group ("viseme", "tongue"), articulation
+  std::vector<Track> tracks;            // one per channel, same order
+  Seconds duration{0.0};
+  std::vector<TimedPhoneme> phonemes;   // pauses included
+  std::vector<TimedWord> words;
+
+  // Weights of every channel at `t`, with the viseme group normalized (eq. 5, see below).
+  std::vector<float> weights_at(Seconds t) const;
+  // Frames start, start + 1/fps, ... up to end: a frames x channels matrix, normalized.
+  SampledTracks sample(double fps, Seconds start, Seconds end) const;
+  SampledTracks sample(double fps) const { return sample(fps, Seconds{0.0}, duration); }
+};
+
+// The engine: timing, context rules, tracks. Throws rovis::Error for bad settings.
+Tracks animate(const Utterance& u, const AnimationSettings& settings = {});
+
+// Equation 5, sum of the viseme weights <= 1: when the raw weights sum above 1, the lip closures
+// (viseme.p_b_m, viseme.f_v) keep theirs and the other visemes share what is left in proportion.
+// `weights` holds one group's raw weights; `priority` marks the closures.
+void normalize_viseme_weights(std::vector<float>& weights, const std::vector<bool>& priority);
+
+}  // namespace rovis

@@ -1,0 +1,155 @@
+// The coarticulation engine through what an animator sees: weights over time.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "rovis/coarticulation/context_rules.hpp"
+#include "rovis/core/error.hpp"
+#include "rovis/tracks/animation.hpp"
+
+namespace rovis {
+namespace {
+
+std::size_t channel(const Tracks& t, std::string_view name) {
+  for (std::size_t c = 0; c < t.channels.size(); ++c)
+    if (t.channels[c].name == name) return c;
+  ADD_FAILURE() << "no channel " << name;
+  return 0;
+}
+
+// The segment of the k-th phoneme (pauses included) with the given IPA.
+const Segment& segment_of(const std::vector<Segment>& segments, const Utterance& u, std::string_view ipa, int nth = 0) {
+  for (const Segment& s : segments)
+    if (u.phonemes[s.phoneme].ipa == ipa && nth-- == 0) return s;
+  throw Error("no such phoneme");
+}
+
+TEST(LabialResistance, LipsCloseInMamaApaPomEvenBetweenOpenVowels) {
+  for (const char* text : {"mama", "apa", "pom"}) {
+    SCOPED_TRACE(text);
+    const Utterance u = phonemize(text);
+    const Tracks t = animate(u);
+    const std::size_t closure = channel(t, "viseme.p_b_m");
+    ASSERT_FALSE(t.tracks[closure].occurrences.empty());
+    for (const Occurrence& o : t.tracks[closure].occurrences) {
+      // During the hold the closing viseme keeps at least 0.9 after equation 5's normalization.
+      for (double f = 0.0; f <= 1.0; f += 0.25) {
+        const Seconds time = o.t2 + (o.t3 - o.t2) * f;
+        EXPECT_GE(t.weights_at(time)[closure], 0.9f) << "at " << time.count() << " s";
+      }
+    }
+  }
+}
+
+TEST(LabialResistance, LabiodentalsReachTheTeeth) {
+  const Tracks t = animate(phonemize("ave"));
+  const std::size_t fv = channel(t, "viseme.f_v");
+  const Occurrence& o = t.tracks[fv].occurrences.at(0);
+  EXPECT_GE(t.weights_at((o.t2 + o.t3) / 2)[fv], 0.9f);
+}
+
+TEST(EquationFive, VisemeWeightsNeverSumAboveOne) {
+  // A property over random Romanian texts: every frame of every text.
+  const char* words[] = {"mama", "croitor", "leoaică", "astm", "ziua", "piatră", "cașalot", "floare", "băiat", "ghem", "scaun", "oaie"};
+  std::mt19937 random(7);
+  for (int text = 0; text < 30; ++text) {
+    std::string s;
+    for (int w = 0; w < 6; ++w) s += std::string(words[random() % std::size(words)]) + (random() % 4 == 0 ? ", " : " ");
+    SCOPED_TRACE(s);
+    const Tracks t = animate(phonemize(s));
+    const SampledTracks sampled = t.sample(60.0);
+    for (std::size_t f = 0; f < sampled.frame_count; ++f) {
+      double sum = 0.0;
+      for (std::size_t c = 0; c < t.channels.size(); ++c)
+        if (t.channels[c].group == "viseme") sum += sampled.at(f, c);
+      ASSERT_LE(sum, 1.0 + 1e-5) << "frame " << f;
+    }
+  }
+}
+
+TEST(Timing, PapersStartKnotsAndHoldLengths) {
+  const Utterance u = phonemize("casă");
+  const auto segments = time_segments(u, {});
+  EXPECT_DOUBLE_EQ(segments[0].lips.t1.count(), 0.0);
+  EXPECT_DOUBLE_EQ(segments[0].lips.t2.count(), 0.25);
+  for (const Segment& s : segments) {
+    const double hold = (s.lips.t3 - s.lips.t2).count();
+    EXPECT_GE(hold, 0.02 - 1e-12);
+    EXPECT_LE(hold, 0.05 + 1e-12);
+  }
+}
+
+TEST(Timing, HiatusHasNoCoarticulation) {
+  // a-er: f = t3, g = t4, so e starts when a's hold ends and peaks when a is gone.
+  const Utterance u = phonemize("aer");
+  const auto segments = time_segments(u, {});
+  EXPECT_DOUBLE_EQ(segments[1].lips.t1.count(), segments[0].lips.t3.count());
+  EXPECT_DOUBLE_EQ(segments[1].lips.t2.count(), segments[0].lips.t4.count());
+}
+
+TEST(Timing, SemivowelBeforeAFollowsThePapersRule) {
+  // seară: e̯ then a: f = 0.5 t1 + 0.5 t2, g = t4 + 0.1 s.
+  const Utterance u = phonemize("seară");
+  const auto segments = time_segments(u, {});
+  const Segment& semivowel = segment_of(segments, u, "e̯");
+  const Segment& a = segments[semivowel.phoneme + 1];
+  EXPECT_DOUBLE_EQ(a.lips.t1.count(), 0.5 * semivowel.lips.t1.count() + 0.5 * semivowel.lips.t2.count());
+  EXPECT_DOUBLE_EQ(a.lips.t2.count(), semivowel.lips.t4.count() + 0.1);
+}
+
+TEST(Timing, RateScalesEveryDuration) {
+  const Utterance u = phonemize("Bună ziua");
+  const auto normal = time_segments(u, {1.0});
+  const auto fast = time_segments(u, {2.0});
+  EXPECT_NEAR(fast.back().lips.t4.count(), normal.back().lips.t4.count() / 2, 1e-9);
+  EXPECT_THROW(time_segments(u, {0.0}), Error);
+  EXPECT_THROW(time_segments(u, {-1.0}), Error);
+}
+
+TEST(ContextRules, TongueIsNeverReduced) {
+  const Utterance u = phonemize("astm, croitor");
+  auto segments = time_segments(u, {});
+  apply_context_rules(segments, u);
+  for (const Segment& s : segments) {
+    if (!s.has_tongue) continue;
+    EXPECT_DOUBLE_EQ(s.tongue_knots.alpha, 1.0) << u.phonemes[s.phoneme].ipa;
+  }
+}
+
+TEST(ContextRules, DentalBeforeLabialIsCutHard) {
+  // astm: the t before m loses most of its lip shape; its tongue still touches the teeth.
+  const Utterance u = phonemize("astm");
+  auto segments = time_segments(u, {});
+  const double before = segment_of(segments, u, "t").lips.alpha;
+  reduce_dentals_before_labials(segments, u);
+  const Segment& t = segment_of(segments, u, "t");
+  EXPECT_LE(t.lips.alpha, before * 0.3);
+  EXPECT_DOUBLE_EQ(t.tongue_knots.alpha, 1.0);
+}
+
+TEST(ContextRules, CroitorRoundsRMoreThanC) {
+  const Utterance u = phonemize("croitor");
+  const Tracks t = animate(u);
+  const std::size_t o = channel(t, "viseme.o");
+  auto segments = time_segments(u, {});
+  apply_context_rules(segments, u);
+  const Segment& c = segment_of(segments, u, "k");
+  const Segment& r = segment_of(segments, u, "r");
+  const double at_c = weight_at(t.tracks[o], (c.lips.t2 + c.lips.t3) / 2);
+  const double at_r = weight_at(t.tracks[o], (r.lips.t2 + r.lips.t3) / 2);
+  EXPECT_GT(at_c, 0.0) << "the o already rounds the c";
+  EXPECT_GT(at_r, at_c) << "and the r more";
+}
+
+TEST(Tracks, TimelineFollowsTheWords) {
+  const Utterance u = phonemize("Bună ziua!");
+  const Tracks t = animate(u);
+  ASSERT_EQ(t.words.size(), 2u);
+  EXPECT_LT(t.words[0].start, t.words[0].end);
+  EXPECT_LE(t.words[0].end, t.words[1].start + Seconds{1e-9});
+  EXPECT_GT(t.duration, t.words[1].end);
+  EXPECT_THROW(t.sample(0.0), Error);
+}
+
+}  // namespace
+}  // namespace rovis
