@@ -97,7 +97,9 @@ int tracks_command(int argc, char** argv) {
     while (std::getline(std::cin, line)) text += line + '\n';
   }
   const rovis::Utterance u = rovis::phonemize(text);
-  const rovis::Tracks t = rovis::animate(u, rovis::AnimationSettings{rate});
+  rovis::AnimationSettings settings;
+  settings.rate = rate;
+  const rovis::Tracks t = rovis::animate(u, settings);
   const rovis::SampledTracks s = t.sample(fps);
   const std::string out = format == "json" ? rovis::animation_to_json(t, u, s) + "\n" : rovis::animation_to_csv(s);
   std::fwrite(out.data(), 1, out.size(), stdout);

@@ -153,3 +153,80 @@ TEST(Tracks, TimelineFollowsTheWords) {
 
 }  // namespace
 }  // namespace rovis
+
+namespace rovis {
+namespace {
+
+TEST(Expressions, EmotionFollowsItsTagsWithThePapersRiseAndFall) {
+  const Utterance u = phonemize("Bine. <trist 0.8> Azi a plouat <trist> mult.");
+  const Tracks t = animate(u);
+  const auto& sad = t.tracks[channel(t, "emotion.trist")].occurrences;
+  ASSERT_EQ(sad.size(), 1u);
+  const Occurrence& o = sad[0];
+  EXPECT_DOUBLE_EQ(o.alpha, 0.8);
+  const double rise = (o.t2 - o.t1).count(), fall = (o.t4 - o.t3).count();
+  EXPECT_GE(rise, 0.5);
+  EXPECT_LE(rise, 0.75);
+  EXPECT_GE(fall, 0.5);
+  EXPECT_LE(fall, 0.75);
+  // It starts with "azi" and holds until "plouat" ends.
+  EXPECT_DOUBLE_EQ(o.t1.count(), t.words[1].start.count());
+  EXPECT_DOUBLE_EQ(o.t3.count(), t.words[3].end.count());
+}
+
+TEST(Expressions, OverlappingEmotionsBlendWithinTheBudget) {
+  const Tracks t = animate(phonemize("<vesel> Bună <surprins> ziua și bine ai venit <vesel> acasă <surprins>"));
+  const SampledTracks s = t.sample(50.0);
+  const std::size_t happy = channel(t, "emotion.vesel"), surprised = channel(t, "emotion.surprins");
+  bool overlapped = false;
+  for (std::size_t f = 0; f < s.frame_count; ++f) {
+    double sum = 0.0;
+    for (std::size_t c = 0; c < t.channels.size(); ++c)
+      if (t.channels[c].group == "emotion") sum += s.at(f, c);
+    EXPECT_LE(sum, 1.0 + 1e-5);
+    overlapped = overlapped || (s.at(f, happy) > 0.3f && s.at(f, surprised) > 0.3f);
+  }
+  EXPECT_TRUE(overlapped) << "both emotions show while their tags overlap";
+}
+
+TEST(Expressions, BlinksLastThePapersTimeWithGapsOfOneToFiveSeconds) {
+  const auto starts = blink_starts(Seconds{60.0}, 42, 1.0, 5.0);
+  ASSERT_GE(starts.size(), 12u);  // 60 s / 5 s at least
+  EXPECT_GE(starts[0].count(), 1.0);
+  for (std::size_t i = 1; i < starts.size(); ++i) {
+    const double gap = (starts[i] - starts[i - 1]).count();
+    EXPECT_GE(gap, 1.0);
+    EXPECT_LE(gap, 5.0);
+  }
+  EXPECT_EQ(starts, blink_starts(Seconds{60.0}, 42, 1.0, 5.0)) << "the same seed, the same blinks";
+  EXPECT_NE(starts, blink_starts(Seconds{60.0}, 43, 1.0, 5.0));
+  const Tracks t = animate(phonemize("Bună ziua, ce mai faci astăzi, dragul meu prieten?"));
+  for (const Occurrence& o : t.tracks[channel(t, "eyes.blink")].occurrences) EXPECT_NEAR((o.t4 - o.t1).count(), 0.75, 1e-9);
+}
+
+TEST(Expressions, QuestionRaisesTheBrowsTowardsItsEnd) {
+  const Tracks t = animate(phonemize("Vii mâine la noi acasă?"));
+  const std::size_t brows = channel(t, "brows.raise");
+  ASSERT_EQ(t.tracks[brows].occurrences.size(), 1u);
+  const Seconds end = t.words.back().end;
+  double previous = 0.0;
+  for (double time = 0.0; time <= end.count(); time += 0.01) {
+    const double w = t.weights_at(Seconds{time})[brows];
+    EXPECT_GE(w, previous - 1e-9) << "at " << time;
+    previous = w;
+  }
+  EXPECT_GT(previous, 0.5) << "fully raised at the end of the question";
+  const Tracks statement = animate(phonemize("Vin mâine la voi acasă."));
+  EXPECT_TRUE(statement.tracks[channel(statement, "brows.raise")].occurrences.empty());
+}
+
+TEST(Expressions, ExclamationWidensTheMouthDuringItsSentence) {
+  const Tracks t = animate(phonemize("Ce frumos este afară!"));
+  const std::size_t widen = channel(t, "mouth.widen");
+  ASSERT_EQ(t.tracks[widen].occurrences.size(), 1u);
+  const Seconds middle = (t.words[1].start + t.words[2].end) / 2;
+  EXPECT_GT(t.weights_at(middle)[widen], 0.2f);
+}
+
+}  // namespace
+}  // namespace rovis

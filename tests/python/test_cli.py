@@ -46,7 +46,9 @@ def test_tracks_json_follows_the_documented_schema():
     frames = int(doc["duration"] * 30 + 1e-9) + 1
     names = [c["name"] for c in doc["channels"]]
     assert "viseme.p_b_m" in names and "tongue.dental" in names
-    assert all(c["group"] in ("viseme", "tongue") and len(c["samples"]) == frames for c in doc["channels"])
+    groups = {"viseme", "tongue", "emotion", "eyes", "brows", "mouth"}
+    assert all(c["group"] in groups and len(c["samples"]) == frames for c in doc["channels"])
+    assert "emotion.trist" in names and "eyes.blink" in names
     assert [w["text"] for w in doc["timeline"]["words"]] == ["bună", "ziua"]
     assert doc["timeline"]["words"][0]["span"] == [0, 4]
     assert doc["timeline"]["phonemes"][-1] == {**doc["timeline"]["phonemes"][-1], "ipa": "_", "word": None}

@@ -40,6 +40,13 @@ Tracks animate(const Utterance& u, const AnimationSettings& settings) {
     t.duration = std::max(t.duration, std::max(s.lips.t4, s.tongue_knots.t4));
     t.phonemes.push_back({s.phoneme, s.lips.t1, s.lips.t3});
   }
+  std::vector<std::pair<Seconds, Seconds>> phoneme_times;
+  for (const auto& p : t.phonemes) phoneme_times.emplace_back(p.start, p.end);
+  for (auto& e : expression_tracks(u, phoneme_times, t.duration, settings.expressions)) {
+    for (const auto& o : e.occurrences) t.duration = std::max(t.duration, o.t4);
+    t.channels.push_back({e.channel, e.group, e.articulation});
+    t.tracks.push_back({e.channel, std::move(e.occurrences)});
+  }
   for (std::uint32_t w = 0; w < u.words.size(); ++w) {
     const Word& word = u.words[w];
     if (word.phonemes_begin == word.phonemes_end) continue;
@@ -50,19 +57,21 @@ Tracks animate(const Utterance& u, const AnimationSettings& settings) {
 
 std::vector<float> Tracks::weights_at(Seconds time) const {
   std::vector<float> all(channels.size());
-  std::vector<float> visemes;
+  for (std::size_t c = 0; c < channels.size(); ++c) all[c] = static_cast<float>(weight_at(tracks[c], time));
+  // Normalize each group on its own; channels of a group are listed together.
+  std::vector<float> group;
   std::vector<bool> priority;
-  std::vector<std::size_t> viseme_index;
-  for (std::size_t c = 0; c < channels.size(); ++c) {
-    all[c] = static_cast<float>(weight_at(tracks[c], time));
-    if (channels[c].group == "viseme") {
-      visemes.push_back(all[c]);
-      priority.push_back(channels[c].name == "viseme.p_b_m" || channels[c].name == "viseme.f_v");
-      viseme_index.push_back(c);
-    }
+  for (std::size_t begin = 0; begin < channels.size();) {
+    std::size_t end = begin;
+    while (end < channels.size() && channels[end].group == channels[begin].group) ++end;
+    group.assign(all.begin() + static_cast<std::ptrdiff_t>(begin), all.begin() + static_cast<std::ptrdiff_t>(end));
+    priority.assign(end - begin, false);
+    for (std::size_t c = begin; c < end; ++c)
+      priority[c - begin] = channels[c].name == "viseme.p_b_m" || channels[c].name == "viseme.f_v";
+    normalize_viseme_weights(group, priority);
+    std::copy(group.begin(), group.end(), all.begin() + static_cast<std::ptrdiff_t>(begin));
+    begin = end;
   }
-  normalize_viseme_weights(visemes, priority);
-  for (std::size_t k = 0; k < viseme_index.size(); ++k) all[viseme_index[k]] = visemes[k];
   return all;
 }
 

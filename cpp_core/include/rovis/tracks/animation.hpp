@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "rovis/coarticulation/timing.hpp"
+#include "rovis/tracks/expressions.hpp"
 #include "rovis/tracks/track.hpp"
 
 namespace rovis {
@@ -23,17 +24,18 @@ struct TimedWord {
 
 struct AnimationSettings {
   double rate = 1.0;  // speech rate factor
+  ExpressionSettings expressions;
 };
 
 class Tracks {
  public:
-  std::vector<Channel> channels;        // name, group ("viseme", "tongue"), articulation
+  std::vector<Channel> channels;        // name, group (viseme tongue emotion eyes brows mouth), articulation
   std::vector<Track> tracks;            // one per channel, same order
   Seconds duration{0.0};
   std::vector<TimedPhoneme> phonemes;   // pauses included
   std::vector<TimedWord> words;
 
-  // Weights of every channel at `t`, with the viseme group normalized (eq. 5, see below).
+  // Weights of every channel at `t`, each group normalized to sum <= 1 (eq. 5, see below).
   std::vector<float> weights_at(Seconds t) const;
   // Frames start, start + 1/fps, ... up to end: a frames x channels matrix, normalized.
   SampledTracks sample(double fps, Seconds start, Seconds end) const;
@@ -43,9 +45,10 @@ class Tracks {
 // The engine: timing, context rules, tracks. Throws rovis::Error for bad settings.
 Tracks animate(const Utterance& u, const AnimationSettings& settings = {});
 
-// Equation 5, sum of the viseme weights <= 1: when the raw weights sum above 1, the lip closures
-// (viseme.p_b_m, viseme.f_v) keep theirs and the other visemes share what is left in proportion.
-// `weights` holds one group's raw weights; `priority` marks the closures.
+// Equation 5, sum of a group's weights <= 1: when the raw weights sum above 1, the priority
+// channels keep theirs and the others share what is left in proportion. For the visemes the lip
+// closures (viseme.p_b_m, viseme.f_v) have priority; other groups (two overlapping emotions)
+// have none and are scaled in proportion. `weights` holds one group's raw weights.
 void normalize_viseme_weights(std::vector<float>& weights, const std::vector<bool>& priority);
 
 }  // namespace rovis
