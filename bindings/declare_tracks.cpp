@@ -2,6 +2,8 @@
 #include <pybind11/stl.h>
 
 #include "declare.hpp"
+#include "rovis/phonology/phonemize.hpp"
+#include "rovis/tracks/animation.hpp"
 #include "rovis/tracks/track.hpp"
 
 namespace py = pybind11;
@@ -32,6 +34,68 @@ void declare_tracks(py::module_& m) {
       .def(py::init<std::string, std::vector<Occurrence>>(), py::arg("channel"), py::arg("occurrences"))
       .def_readonly("channel", &Track::channel)
       .def_readonly("occurrences", &Track::occurrences);
+
+  py::class_<Tracks, std::shared_ptr<Tracks>>(m, "Tracks", "The engine's result: channels, their occurrences and the timeline.")
+      .def_property_readonly("channels", [](const Tracks& t) {
+        std::vector<std::string> names;
+        for (const auto& c : t.channels) names.push_back(c.name);
+        return names;
+      })
+      .def_property_readonly("groups", [](const Tracks& t) {
+        std::vector<std::string> groups;
+        for (const auto& c : t.channels) groups.push_back(c.group);
+        return groups;
+      })
+      .def_property_readonly("duration", [](const Tracks& t) { return t.duration.count(); }, "seconds")
+      .def("occurrences", [](const Tracks& t, const std::string& channel) {
+             for (std::size_t c = 0; c < t.channels.size(); ++c)
+               if (t.channels[c].name == channel) return t.tracks[c].occurrences;
+             throw py::key_error("no channel " + channel);
+           }, py::arg("channel"), "The occurrences (knots, alpha, omegas) of one channel.")
+      .def("weights_at", [](const Tracks& t, double time) {
+             const auto w = t.weights_at(Seconds{time});
+             py::array_t<float> out(static_cast<py::ssize_t>(w.size()));
+             std::copy(w.begin(), w.end(), out.mutable_data());
+             return out;
+           }, py::arg("t"), "Every channel's normalized weight at time t (s).")
+      .def("sample", [](const Tracks& t, double fps, py::object start, py::object end) {
+             const Seconds s{start.is_none() ? 0.0 : start.cast<double>()};
+             const Seconds e{end.is_none() ? t.duration.count() : end.cast<double>()};
+             // The samples are moved into a capsule, so NumPy reads them without a copy.
+             auto* sampled = new SampledTracks;
+             {
+               py::gil_scoped_release release;
+               *sampled = t.sample(fps, s, e);
+             }
+             py::capsule owner(sampled, [](void* p) { delete static_cast<SampledTracks*>(p); });
+             return py::array_t<float>({sampled->frame_count, sampled->channels.size()}, sampled->weights.data(), owner);
+           }, py::arg("fps"), py::arg("start") = py::none(), py::arg("end") = py::none(),
+           "A frames x channels float32 matrix from start to end (default: the whole animation).")
+      .def_property_readonly("words", [](const Tracks& t) {
+        std::vector<std::tuple<std::uint32_t, double, double>> out;
+        for (const auto& w : t.words) out.emplace_back(w.word, w.start.count(), w.end.count());
+        return out;
+      }, "(word index, start, end) for each spoken word");
+
+  m.def(
+      "animate",
+      [](const std::string& text, double rate, double emotion_intensity, bool blinks, std::uint64_t seed) {
+        AnimationSettings settings;
+        settings.rate = rate;
+        settings.expressions.emotion_scale = emotion_intensity;
+        settings.expressions.blinks = blinks;
+        settings.expressions.blink_seed = seed;
+        std::shared_ptr<Tracks> tracks;
+        {
+          py::gil_scoped_release release;
+          tracks = std::make_shared<Tracks>(animate(phonemize(text), settings));
+        }
+        return tracks;
+      },
+      py::arg("text"), py::kw_only(), py::arg("rate") = 1.0, py::arg("emotion_intensity") = 1.0,
+      py::arg("blinks") = true, py::arg("seed") = 1,
+      "Romanian text to viseme, tongue, emotion, blink and cue tracks. Raises InputError for "
+      "unreadable text and Error for bad settings (a rate <= 0).");
 
   m.def(
       "sample_tracks",

@@ -94,3 +94,28 @@ def test_utterance_json_matches_the_objects():
     doc = json.loads(u.to_json())
     assert [w["syllables"] for w in doc["words"]] == [w.syllables for w in u.words]
     assert doc["events"][0]["cue"] == "exclamation"
+
+
+def test_animate_returns_tracks_with_a_zero_copy_sample_matrix():
+    tracks = rovis.animate("<vesel> Bună ziua! <vesel>")
+    weights = tracks.sample(24.0)
+    assert weights.dtype == np.float32 and not weights.flags["OWNDATA"]
+    assert weights.shape == (int(tracks.duration * 24 + 1e-9) + 1, len(tracks.channels))
+    happy = tracks.channels.index("emotion.vesel")
+    assert weights[:, happy].max() == pytest.approx(1.0)
+    visemes = [i for i, g in enumerate(tracks.groups) if g == "viseme"]
+    assert (weights[:, visemes].sum(axis=1) <= 1.0 + 1e-5).all()
+    assert [w for w, _, _ in tracks.words] == [0, 1]
+
+
+def test_animate_settings_and_their_errors():
+    slow, fast = rovis.animate("mama", rate=0.5), rovis.animate("mama", rate=2.0)
+    assert slow.duration > fast.duration
+    calm = rovis.animate("<trist> da <trist>", emotion_intensity=0.0, blinks=False)
+    assert calm.occurrences("emotion.trist") == [] and calm.occurrences("eyes.blink") == []
+    assert [o.t1 for o in rovis.animate("Bună ziua, ce mai faci tu azi?", seed=5).occurrences("eyes.blink")] == \
+        [o.t1 for o in rovis.animate("Bună ziua, ce mai faci tu azi?", seed=5).occurrences("eyes.blink")]
+    with pytest.raises(rovis.Error, match="speech rate"):
+        rovis.animate("mama", rate=0)
+    with pytest.raises(KeyError):
+        calm.occurrences("viseme.nope")
