@@ -1,5 +1,5 @@
 # Google Benchmark programs: built by default, never run by ctest (speed is not a unit test).
 # Run: build/bin/core_benchmark
 add_executable(core_benchmark core_benchmark.cpp)
-target_link_libraries(core_benchmark PRIVATE rovis::io rovis::phonology rovis::deform benchmark::benchmark_main)
+target_link_libraries(core_benchmark PRIVATE rovis::io rovis::tracks rovis::deform benchmark::benchmark_main)
 rovis_set_warnings(core_benchmark)

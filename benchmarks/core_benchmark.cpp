@@ -6,6 +6,8 @@
 
 #include "rovis/deform/blendshape.hpp"
 #include "rovis/phonology/phonemize.hpp"
+#include "rovis/tracks/animation.hpp"
+#include "rovis/tracks/keys.hpp"
 #include "rovis/phonology/letter_classes.hpp"
 #include "rovis/text/normalize.hpp"
 #include "rovis/tracks/track.hpp"
@@ -41,6 +43,22 @@ void BM_PhonemizeKilobytes(benchmark::State& state) {
                                                  benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_PhonemizeKilobytes)->Arg(64)->Arg(1024)->Unit(benchmark::kMillisecond);
+
+// The engine's tracks for about ten minutes of speech, sampled at 60 fps, every channel
+// (the issue asks for <= 20 ms).
+void BM_SampleTenMinutesAt60Fps(benchmark::State& state) {
+  const rovis::Tracks tracks = rovis::animate(rovis::phonemize(dialogue(180)));
+  for (auto _ : state) benchmark::DoNotOptimize(tracks.sample(60.0, rovis::Seconds{0.0}, rovis::Seconds{600.0}).weights.data());
+  state.counters["seconds of speech"] = tracks.duration.count();
+}
+BENCHMARK(BM_SampleTenMinutesAt60Fps)->Unit(benchmark::kMillisecond);
+
+// Text to tracks to keys for a paragraph (about 100 words).
+void BM_TextToKeys(benchmark::State& state) {
+  const std::string text = dialogue(8);
+  for (auto _ : state) benchmark::DoNotOptimize(rovis::fit_keys(rovis::animate(rovis::phonemize(text))).key_count);
+}
+BENCHMARK(BM_TextToKeys)->Unit(benchmark::kMillisecond);
 
 // 40 channels, one occurrence every 80 ms each, one minute at 60 fps.
 void BM_SampleTracks(benchmark::State& state) {

@@ -21,9 +21,9 @@ constexpr std::string_view kUsage =
     "  phonemize [--json]   read UTF-8 lines from stdin; for each, print\n"
     "                       input<TAB>syl-la-bles<TAB>IPA segments separated by spaces\n"
     "                       (--json: one JSON object per line with classes, spans, events)\n"
-    "  tracks [--fps N] [--rate R] [--format json|csv] [--sample] [TEXT]\n"
-    "                       the viseme and tongue tracks of TEXT (or stdin), sampled at N fps\n"
-    "                       (default 24); JSON schema in docs/tracks.md\n"
+    "  tracks [--fps N] [--rate R] [--format json|csv] [--sample | --keys [--tolerance T]] [TEXT]\n"
+    "                       the tracks of TEXT (or stdin): samples at N fps (default 24), or\n"
+    "                       Bezier keys within T (default 0.01); JSON schema in docs/tracks.md\n"
     "\n"
     "options:\n"
     "  -h, --help     show this help and exit\n"
@@ -70,7 +70,8 @@ int phonemize_lines(bool json) {
   return status;
 }
 int tracks_command(int argc, char** argv) {
-  double fps = 24.0, rate = 1.0;
+  double fps = 24.0, rate = 1.0, tolerance = 0.01;
+  bool keys = false;
   std::string format = "json", text;
   bool have_text = false;
   for (int i = 2; i < argc; ++i) {
@@ -82,8 +83,9 @@ int tracks_command(int argc, char** argv) {
     if (arg == "--fps") fps = std::stod(value("--fps"));
     else if (arg == "--rate") rate = std::stod(value("--rate"));
     else if (arg == "--format") format = value("--format");
-    else if (arg == "--sample") continue;
-    else if (arg == "--keys") throw std::invalid_argument("--keys is not available yet; use --sample");
+    else if (arg == "--sample") keys = false;
+    else if (arg == "--keys") keys = true;
+    else if (arg == "--tolerance") tolerance = std::stod(value("--tolerance"));
     else if (arg.starts_with("--")) throw std::invalid_argument("unknown option " + std::string(arg));
     else {
       if (have_text) text += ' ';
@@ -100,8 +102,15 @@ int tracks_command(int argc, char** argv) {
   rovis::AnimationSettings settings;
   settings.rate = rate;
   const rovis::Tracks t = rovis::animate(u, settings);
-  const rovis::SampledTracks s = t.sample(fps);
-  const std::string out = format == "json" ? rovis::animation_to_json(t, u, s) + "\n" : rovis::animation_to_csv(s);
+  if (keys && format != "json") throw std::invalid_argument("--keys writes JSON only");
+  std::string out;
+  if (keys) {
+    if (!(fps > 0.0)) throw rovis::Error("fps must be positive");
+    out = rovis::animation_keys_to_json(t, u, rovis::fit_keys(t, tolerance), fps) + "\n";
+  } else {
+    const rovis::SampledTracks s = t.sample(fps);
+    out = format == "json" ? rovis::animation_to_json(t, u, s) + "\n" : rovis::animation_to_csv(s);
+  }
   std::fwrite(out.data(), 1, out.size(), stdout);
   return 0;
 }

@@ -230,3 +230,30 @@ TEST(Expressions, ExclamationWidensTheMouthDuringItsSentence) {
 
 }  // namespace
 }  // namespace rovis
+
+#include "rovis/tracks/keys.hpp"
+
+namespace rovis {
+namespace {
+
+TEST(Keys, StayWithinToleranceOfTheSampledCurveWithFewKeysPerOccurrence) {
+  const Tracks t = animate(phonemize("<vesel> Bună ziua! Ce mai faci? <vesel> Croitorul coase o haină."));
+  const KeySet keys = fit_keys(t, 0.01);
+  // Check at 1 kHz, finer than the fit's own check rate.
+  const SampledTracks fine = t.sample(1000.0);
+  double worst = 0.0;
+  for (const ChannelKeys& ck : keys.channels) {
+    for (std::size_t f = 0; f < fine.frame_count; ++f) {
+      const double truth = fine.at(f, ck.channel);
+      const double keyed = ck.keys.empty() ? 0.0 : evaluate_keys(ck.keys, static_cast<double>(f) / 1000.0);
+      worst = std::max(worst, std::abs(truth - keyed));
+    }
+  }
+  EXPECT_LE(worst, 0.012) << "the keyed curves follow the engine's";
+  const double per_occurrence = static_cast<double>(keys.key_count) / static_cast<double>(keys.occurrence_count);
+  EXPECT_LE(per_occurrence, 5.0);
+  EXPECT_THROW(fit_keys(t, 0.0), Error);
+}
+
+}  // namespace
+}  // namespace rovis

@@ -70,15 +70,10 @@ std::string utterance_to_json(const Utterance& u) {
   return doc.dump();
 }
 
-std::string animation_to_json(const Tracks& t, const Utterance& u, const SampledTracks& s) {
+namespace {
+nlohmann::ordered_json timeline_json(const Tracks& t, const Utterance& u) {
   using nlohmann::ordered_json;
   auto span = [](const Span& sp) { return ordered_json::array({sp.begin, sp.end}); };
-  ordered_json channels = ordered_json::array();
-  for (std::size_t c = 0; c < t.channels.size(); ++c) {
-    auto samples = ordered_json::array();
-    for (std::size_t f = 0; f < s.frame_count; ++f) samples.push_back(s.at(f, c));
-    channels.push_back({{"name", t.channels[c].name}, {"group", t.channels[c].group}, {"samples", std::move(samples)}});
-  }
   ordered_json words = ordered_json::array();
   for (const auto& w : t.words)
     words.push_back({{"text", to_utf8(u.script.word(u.script.tokens[u.words[w.word].token]))},
@@ -91,10 +86,34 @@ std::string animation_to_json(const Tracks& t, const Utterance& u, const Sampled
     else j["word"] = ph.word;
     phonemes.push_back(std::move(j));
   }
-  const ordered_json doc{{"fps", s.fps},
-                         {"duration", t.duration.count()},
-                         {"channels", std::move(channels)},
-                         {"timeline", {{"words", std::move(words)}, {"phonemes", std::move(phonemes)}}}};
+  return {{"words", std::move(words)}, {"phonemes", std::move(phonemes)}};
+}
+}  // namespace
+
+std::string animation_to_json(const Tracks& t, const Utterance& u, const SampledTracks& s) {
+  using nlohmann::ordered_json;
+  ordered_json channels = ordered_json::array();
+  for (std::size_t c = 0; c < t.channels.size(); ++c) {
+    auto samples = ordered_json::array();
+    for (std::size_t f = 0; f < s.frame_count; ++f) samples.push_back(s.at(f, c));
+    channels.push_back({{"name", t.channels[c].name}, {"group", t.channels[c].group}, {"samples", std::move(samples)}});
+  }
+  const ordered_json doc{{"fps", s.fps}, {"duration", t.duration.count()}, {"channels", std::move(channels)},
+                         {"timeline", timeline_json(t, u)}};
+  return doc.dump();
+}
+
+std::string animation_keys_to_json(const Tracks& t, const Utterance& u, const KeySet& keys, double fps) {
+  using nlohmann::ordered_json;
+  ordered_json channels = ordered_json::array();
+  for (const auto& ck : keys.channels) {
+    auto list = ordered_json::array();
+    for (const Key& k : ck.keys)
+      list.push_back({{"time", k.time}, {"value", k.value}, {"left", {k.left_time, k.left_value}}, {"right", {k.right_time, k.right_value}}});
+    channels.push_back({{"name", t.channels[ck.channel].name}, {"group", t.channels[ck.channel].group}, {"keys", std::move(list)}});
+  }
+  const ordered_json doc{{"fps", fps}, {"duration", t.duration.count()}, {"channels", std::move(channels)},
+                         {"timeline", timeline_json(t, u)}};
   return doc.dump();
 }
 

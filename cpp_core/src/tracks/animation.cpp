@@ -47,6 +47,7 @@ Tracks animate(const Utterance& u, const AnimationSettings& settings) {
     t.channels.push_back({e.channel, e.group, e.articulation});
     t.tracks.push_back({e.channel, std::move(e.occurrences)});
   }
+  t.index_occurrences();
   for (std::uint32_t w = 0; w < u.words.size(); ++w) {
     const Word& word = u.words[w];
     if (word.phonemes_begin == word.phonemes_end) continue;
@@ -55,23 +56,64 @@ Tracks animate(const Utterance& u, const AnimationSettings& settings) {
   return t;
 }
 
-std::vector<float> Tracks::weights_at(Seconds time) const {
-  std::vector<float> all(channels.size());
-  for (std::size_t c = 0; c < channels.size(); ++c) all[c] = static_cast<float>(weight_at(tracks[c], time));
-  // Normalize each group on its own; channels of a group are listed together.
-  std::vector<float> group;
-  std::vector<bool> priority;
+namespace {
+// Equation 5 bounds the blend shapes of the face: the visemes, and the emotions on their own.
+// The tongue is its own mesh and is never reduced (paper, section 3); blinks, brows and mouth
+// widening are one channel each.
+bool shares_the_face_mesh(const std::string& group) { return group == "viseme" || group == "emotion"; }
+}  // namespace
+
+void Tracks::index_occurrences() {
+  longest_.assign(tracks.size(), Seconds{0.0});
+  for (std::size_t c = 0; c < tracks.size(); ++c) {
+    auto& occurrences = tracks[c].occurrences;
+    std::stable_sort(occurrences.begin(), occurrences.end(), [](const Occurrence& a, const Occurrence& b) { return a.t1 < b.t1; });
+    for (const auto& o : occurrences) longest_[c] = std::max(longest_[c], o.t4 - o.t1);
+  }
+  groups_.clear();
+  priority_.assign(channels.size(), false);
   for (std::size_t begin = 0; begin < channels.size();) {
     std::size_t end = begin;
-    while (end < channels.size() && channels[end].group == channels[begin].group) ++end;
-    group.assign(all.begin() + static_cast<std::ptrdiff_t>(begin), all.begin() + static_cast<std::ptrdiff_t>(end));
-    priority.assign(end - begin, false);
-    for (std::size_t c = begin; c < end; ++c)
-      priority[c - begin] = channels[c].name == "viseme.p_b_m" || channels[c].name == "viseme.f_v";
-    normalize_viseme_weights(group, priority);
-    std::copy(group.begin(), group.end(), all.begin() + static_cast<std::ptrdiff_t>(begin));
+    while (end < channels.size() && channels[end].group == channels[begin].group) {
+      priority_[end] = channels[end].name == "viseme.p_b_m" || channels[end].name == "viseme.f_v";
+      ++end;
+    }
+    groups_.push_back({begin, end, shares_the_face_mesh(channels[begin].group)});
     begin = end;
   }
+}
+
+double Tracks::raw_weight(std::size_t channel, Seconds time) const {
+  const auto& occurrences = tracks[channel].occurrences;
+  // Only occurrences that start within the channel's longest occurrence before `time` can be on.
+  const Seconds earliest = time - (channel < longest_.size() ? longest_[channel] : duration);
+  auto it = std::lower_bound(occurrences.begin(), occurrences.end(), earliest,
+                             [](const Occurrence& o, Seconds t) { return o.t1 < t; });
+  double weight = 0.0;
+  for (; it != occurrences.end() && it->t1 <= time; ++it) weight = std::max(weight, dominance(*it, time));
+  return weight;
+}
+
+
+void Tracks::normalize_groups(float* all) const {
+  thread_local std::vector<float> group;
+  thread_local std::vector<bool> priority;
+  for (const GroupRange& g : groups_) {
+    if (!g.normalized) continue;
+    double sum = 0.0;
+    for (std::size_t c = g.begin; c < g.end; ++c) sum += all[c];
+    if (sum <= 1.0) continue;
+    group.assign(all + g.begin, all + g.end);
+    priority.assign(priority_.begin() + static_cast<std::ptrdiff_t>(g.begin), priority_.begin() + static_cast<std::ptrdiff_t>(g.end));
+    normalize_viseme_weights(group, priority);
+    std::copy(group.begin(), group.end(), all + g.begin);
+  }
+}
+
+std::vector<float> Tracks::weights_at(Seconds time) const {
+  std::vector<float> all(channels.size());
+  for (std::size_t c = 0; c < channels.size(); ++c) all[c] = static_cast<float>(raw_weight(c, time));
+  normalize_groups(all.data());
   return all;
 }
 
@@ -82,11 +124,23 @@ SampledTracks Tracks::sample(double fps, Seconds start, Seconds end) const {
   out.fps = fps;
   for (const auto& c : channels) out.channels.push_back(c.name);
   out.frame_count = static_cast<std::size_t>(std::floor((end - start).count() * fps + 1e-9)) + 1;
-  out.weights.reserve(out.frame_count * channels.size());
-  for (std::size_t f = 0; f < out.frame_count; ++f) {
-    const auto row = weights_at(start + Seconds{static_cast<double>(f) / fps});
-    out.weights.insert(out.weights.end(), row.begin(), row.end());
+  const std::size_t n = channels.size();
+  out.weights.assign(out.frame_count * n, 0.0f);
+  // Sweep each channel through time: a cursor skips the occurrences that are over.
+  for (std::size_t c = 0; c < n; ++c) {
+    const auto& occurrences = tracks[c].occurrences;
+    const Seconds reach = c < longest_.size() ? longest_[c] : duration;
+    std::size_t first = 0;
+    for (std::size_t f = 0; f < out.frame_count; ++f) {
+      const Seconds time = start + Seconds{static_cast<double>(f) / fps};
+      while (first < occurrences.size() && occurrences[first].t1 < time - reach) ++first;
+      double weight = 0.0;
+      for (std::size_t j = first; j < occurrences.size() && occurrences[j].t1 <= time; ++j)
+        weight = std::max(weight, dominance(occurrences[j], time));
+      out.weights[f * n + c] = static_cast<float>(weight);
+    }
   }
+  for (std::size_t f = 0; f < out.frame_count; ++f) normalize_groups(out.weights.data() + f * n);
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include "rovis/phonology/letter_classes.hpp"
 #include "rovis/phonology/phonemize.hpp"
 #include "rovis/tracks/animation.hpp"
+#include "rovis/tracks/keys.hpp"
 #include "rovis/tracks/track.hpp"
 
 namespace rovis {
@@ -23,6 +24,8 @@ std::string utterance_to_json(const Utterance& u);
 // `rovis tracks --format json` (schema in docs/tracks.md): fps, duration, channels with their
 // group and samples, and the timeline of words and phonemes, times in seconds.
 std::string animation_to_json(const Tracks& t, const Utterance& u, const SampledTracks& s);
+// The same with `keys` in place of `samples` (`rovis tracks --keys`).
+std::string animation_keys_to_json(const Tracks& t, const Utterance& u, const KeySet& keys, double fps);
 // `--format csv`: a header "time,<channel>..." and one row per frame.
 std::string animation_to_csv(const SampledTracks& s);
 

@@ -30,16 +30,31 @@ struct AnimationSettings {
 class Tracks {
  public:
   std::vector<Channel> channels;        // name, group (viseme tongue emotion eyes brows mouth), articulation
-  std::vector<Track> tracks;            // one per channel, same order
+  std::vector<Track> tracks;            // one per channel, same order, occurrences sorted by t1
   Seconds duration{0.0};
   std::vector<TimedPhoneme> phonemes;   // pauses included
   std::vector<TimedWord> words;
 
-  // Weights of every channel at `t`, each group normalized to sum <= 1 (eq. 5, see below).
+  // Weights of every channel at `t`; the visemes, and the emotions, each sum to <= 1 (eq. 5).
   std::vector<float> weights_at(Seconds t) const;
   // Frames start, start + 1/fps, ... up to end: a frames x channels matrix, normalized.
   SampledTracks sample(double fps, Seconds start, Seconds end) const;
   SampledTracks sample(double fps) const { return sample(fps, Seconds{0.0}, duration); }
+
+  // One channel's raw (not yet normalized) weight, found by binary search in its occurrences.
+  double raw_weight(std::size_t channel, Seconds t) const;
+
+ private:
+  friend Tracks animate(const Utterance& u, const AnimationSettings& settings);
+  void index_occurrences();            // sorts and records each channel's longest occurrence
+  std::vector<Seconds> longest_;       // per channel, the longest t4 - t1
+  struct GroupRange {
+    std::size_t begin = 0, end = 0;
+    bool normalized = false;           // eq. 5 applies (visemes, emotions)
+  };
+  std::vector<GroupRange> groups_;     // consecutive channels of one group
+  std::vector<bool> priority_;         // per channel: a lip closure that keeps its weight
+  void normalize_groups(float* weights) const;
 };
 
 // The engine: timing, context rules, tracks. Throws rovis::Error for bad settings.
