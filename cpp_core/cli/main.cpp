@@ -21,7 +21,8 @@ constexpr std::string_view kUsage =
     "  phonemize [--json]   read UTF-8 lines from stdin; for each, print\n"
     "                       input<TAB>syl-la-bles<TAB>IPA segments separated by spaces\n"
     "                       (--json: one JSON object per line with classes, spans, events)\n"
-    "  tracks [--fps N] [--rate R] [--format json|csv] [--sample | --keys [--tolerance T]] [TEXT]\n"
+    "  tracks [--fps N] [--rate R] [--model paper|cohen-massaro] [--format json|csv]\n"
+    "         [--sample | --keys [--tolerance T]] [TEXT]\n"
     "                       the tracks of TEXT (or stdin): samples at N fps (default 24), or\n"
     "                       Bezier keys within T (default 0.01); JSON schema in docs/tracks.md\n"
     "\n"
@@ -71,6 +72,7 @@ int phonemize_lines(bool json) {
 }
 int tracks_command(int argc, char** argv) {
   double fps = 24.0, rate = 1.0, tolerance = 0.01;
+  std::string model = "paper";
   bool keys = false;
   std::string format = "json", text;
   bool have_text = false;
@@ -86,6 +88,7 @@ int tracks_command(int argc, char** argv) {
     else if (arg == "--sample") keys = false;
     else if (arg == "--keys") keys = true;
     else if (arg == "--tolerance") tolerance = std::stod(value("--tolerance"));
+    else if (arg == "--model") model = value("--model");
     else if (arg.starts_with("--")) throw std::invalid_argument("unknown option " + std::string(arg));
     else {
       if (have_text) text += ' ';
@@ -101,6 +104,7 @@ int tracks_command(int argc, char** argv) {
   const rovis::Utterance u = rovis::phonemize(text);
   rovis::AnimationSettings settings;
   settings.rate = rate;
+  settings.model = rovis::parse_model(model);
   const rovis::Tracks t = rovis::animate(u, settings);
   if (keys && format != "json") throw std::invalid_argument("--keys writes JSON only");
   std::string out;

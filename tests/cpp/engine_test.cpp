@@ -257,3 +257,30 @@ TEST(Keys, StayWithinToleranceOfTheSampledCurveWithFewKeysPerOccurrence) {
 
 }  // namespace
 }  // namespace rovis
+
+namespace rovis {
+namespace {
+
+TEST(Models, ThePapersModelReachesFullWeightWhereCohenMassaroStaysBelow) {
+  // The paper's section 2: Cohen-Massaro's dominance blending cannot let a viseme reach 1.
+  const Utterance u = phonemize("mama are mere");
+  AnimationSettings paper, cohen;
+  cohen.model = Model::CohenMassaro;
+  const SampledTracks a = animate(u, paper).sample(100.0), b = animate(u, cohen).sample(100.0);
+  const Tracks t = animate(u, paper);
+  const std::size_t closure = channel(t, "viseme.p_b_m");
+  float peak_paper = 0, peak_cohen = 0;
+  for (std::size_t f = 0; f < a.frame_count; ++f) peak_paper = std::max(peak_paper, a.at(f, closure));
+  for (std::size_t f = 0; f < b.frame_count; ++f) peak_cohen = std::max(peak_cohen, b.at(f, closure));
+  EXPECT_GE(peak_paper, 0.99f);
+  EXPECT_LT(peak_cohen, 0.9f);
+  EXPECT_GT(peak_cohen, 0.2f) << "Cohen-Massaro still moves the lips";
+}
+
+TEST(Models, UnknownModelNamesAreErrors) {
+  EXPECT_EQ(parse_model("cohen-massaro"), Model::CohenMassaro);
+  EXPECT_THROW(parse_model("jali"), Error);
+}
+
+}  // namespace
+}  // namespace rovis

@@ -117,5 +117,9 @@ def test_animate_settings_and_their_errors():
         [o.t1 for o in rovis.animate("Bună ziua, ce mai faci tu azi?", seed=5).occurrences("eyes.blink")]
     with pytest.raises(rovis.Error, match="speech rate"):
         rovis.animate("mama", rate=0)
+    with pytest.raises(rovis.Error, match="use paper or cohen-massaro"):
+        rovis.animate("mama", model="jali")
+    cohen = rovis.animate("mama", model="cohen-massaro").sample(100.0)
+    assert cohen[:, rovis.animate("mama").channels.index("viseme.p_b_m")].max() < 0.9
     with pytest.raises(KeyError):
         calm.occurrences("viseme.nope")

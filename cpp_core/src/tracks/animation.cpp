@@ -25,10 +25,16 @@ void normalize_viseme_weights(std::vector<float>& weights, const std::vector<boo
     if (!priority[i]) weights[i] = static_cast<float>(weights[i] * scale);
 }
 
+Model parse_model(std::string_view name) {
+  if (name == "paper") return Model::Paper;
+  if (name == "cohen-massaro") return Model::CohenMassaro;
+  throw Error("unknown coarticulation model '" + std::string(name) + "'; use paper or cohen-massaro");
+}
+
 Tracks animate(const Utterance& u, const AnimationSettings& settings) {
   const Inventory& inventory = Inventory::romanian();
   std::vector<Segment> segments = time_segments(u, TimingSettings{settings.rate}, inventory);
-  apply_context_rules(segments, u);
+  if (settings.model == Model::Paper) apply_context_rules(segments, u);
 
   Tracks t;
   t.channels = inventory.channels();
@@ -48,6 +54,17 @@ Tracks animate(const Utterance& u, const AnimationSettings& settings) {
     t.tracks.push_back({e.channel, std::move(e.occurrences)});
   }
   t.index_occurrences();
+  t.model_ = settings.model;
+  if (settings.model == Model::CohenMassaro) {
+    // The same knots, read as Cohen and Massaro's parameters: the peak at the middle of the
+    // hold, the rates so that dominance falls to alpha/e at the occurrence's start and end.
+    for (const Segment& s : segments) {
+      const double centre = (s.lips.t2 + s.lips.t3).count() / 2;
+      const double before = std::max(1e-3, centre - s.lips.t1.count()), after = std::max(1e-3, s.lips.t4.count() - centre);
+      t.dominances_.push_back({s.viseme, centre, s.lips.alpha, 1.0 / before, 1.0 / after});
+    }
+    std::sort(t.dominances_.begin(), t.dominances_.end(), [](const auto& a, const auto& b) { return a.centre < b.centre; });
+  }
   for (std::uint32_t w = 0; w < u.words.size(); ++w) {
     const Word& word = u.words[w];
     if (word.phonemes_begin == word.phonemes_end) continue;
@@ -110,9 +127,30 @@ void Tracks::normalize_groups(float* all) const {
   }
 }
 
+void Tracks::cohen_massaro_visemes(Seconds time, float* weights) const {
+  // Dominance is never zero, but beyond 3 s it is below e^-20 of any neighbour's: skip it.
+  const double t = time.count();
+  auto it = std::lower_bound(dominances_.begin(), dominances_.end(), t - 3.0, [](const Dominance& d, double x) { return d.centre < x; });
+  double total = 0.0;
+  for (const auto& g : groups_)
+    if (channels[g.begin].group == "viseme")
+      for (std::size_t c = g.begin; c < g.end; ++c) weights[c] = 0.0f;
+  thread_local std::vector<std::pair<std::size_t, double>> contributions;
+  contributions.clear();
+  for (; it != dominances_.end() && it->centre <= t + 3.0; ++it) {
+    const double offset = t - it->centre;
+    const double d = it->alpha * std::exp(-(offset < 0 ? it->theta_before : it->theta_after) * std::abs(offset));
+    contributions.emplace_back(it->channel, d);
+    total += d;
+  }
+  if (total <= 0.0) return;
+  for (const auto& [channel, d] : contributions) weights[channel] += static_cast<float>(d / total);
+}
+
 std::vector<float> Tracks::weights_at(Seconds time) const {
   std::vector<float> all(channels.size());
   for (std::size_t c = 0; c < channels.size(); ++c) all[c] = static_cast<float>(raw_weight(c, time));
+  if (model_ == Model::CohenMassaro) cohen_massaro_visemes(time, all.data());
   normalize_groups(all.data());
   return all;
 }
@@ -140,7 +178,10 @@ SampledTracks Tracks::sample(double fps, Seconds start, Seconds end) const {
       out.weights[f * n + c] = static_cast<float>(weight);
     }
   }
-  for (std::size_t f = 0; f < out.frame_count; ++f) normalize_groups(out.weights.data() + f * n);
+  for (std::size_t f = 0; f < out.frame_count; ++f) {
+    if (model_ == Model::CohenMassaro) cohen_massaro_visemes(start + Seconds{static_cast<double>(f) / fps}, out.weights.data() + f * n);
+    normalize_groups(out.weights.data() + f * n);
+  }
   return out;
 }
 

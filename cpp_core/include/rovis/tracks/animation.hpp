@@ -22,8 +22,17 @@ struct TimedWord {
   Seconds start{0.0}, end{0.0};
 };
 
+// Which coarticulation model makes the viseme weights.
+enum class Model : std::uint8_t {
+  Paper,         // the paper's dominance curves (eq. 6-7) with the context rules
+  CohenMassaro,  // Cohen and Massaro's negative exponentials (eq. 1), blended by dominance ratio
+};
+// "paper" or "cohen-massaro"; throws rovis::Error naming the valid models otherwise.
+Model parse_model(std::string_view name);
+
 struct AnimationSettings {
   double rate = 1.0;  // speech rate factor
+  Model model = Model::Paper;
   ExpressionSettings expressions;
 };
 
@@ -54,6 +63,15 @@ class Tracks {
   };
   std::vector<GroupRange> groups_;     // consecutive channels of one group
   std::vector<bool> priority_;         // per channel: a lip closure that keeps its weight
+  // Cohen-Massaro: each viseme segment's dominance D = alpha * exp(-theta * |t - centre|), and
+  // a viseme's weight is its share of all the dominance at t.
+  struct Dominance {
+    std::size_t channel = 0;
+    double centre = 0.0, alpha = 1.0, theta_before = 1.0, theta_after = 1.0;
+  };
+  Model model_ = Model::Paper;
+  std::vector<Dominance> dominances_;  // sorted by centre
+  void cohen_massaro_visemes(Seconds t, float* weights) const;
   void normalize_groups(float* weights) const;
 };
 
