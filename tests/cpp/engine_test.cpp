@@ -268,7 +268,7 @@ TEST(Models, ThePapersModelReachesFullWeightWhereCohenMassaroStaysBelow) {
   cohen.model = Model::CohenMassaro;
   const SampledTracks a = animate(u, paper).sample(100.0), b = animate(u, cohen).sample(100.0);
   const Tracks t = animate(u, paper);
-  const std::size_t closure = channel(t, "viseme.p_b_m");
+  const std::size_t closure = channel(t, "viseme.a");
   float peak_paper = 0, peak_cohen = 0;
   for (std::size_t f = 0; f < a.frame_count; ++f) peak_paper = std::max(peak_paper, a.at(f, closure));
   for (std::size_t f = 0; f < b.frame_count; ++f) peak_cohen = std::max(peak_cohen, b.at(f, closure));
@@ -280,6 +280,56 @@ TEST(Models, ThePapersModelReachesFullWeightWhereCohenMassaroStaysBelow) {
 TEST(Models, UnknownModelNamesAreErrors) {
   EXPECT_EQ(parse_model("cohen-massaro"), Model::CohenMassaro);
   EXPECT_THROW(parse_model("jali"), Error);
+}
+
+}  // namespace
+}  // namespace rovis
+
+namespace rovis {
+namespace {
+
+// The weight of `name` in the middle of the hold of the first phoneme `ipa`.
+float during(const Tracks& t, const Utterance& u, std::string_view ipa, std::string_view name) {
+  auto segments = time_segments(u, {});
+  apply_context_rules(segments, u);
+  const Segment& s = segment_of(segments, u, ipa);
+  return t.weights_at((s.lips.t2 + s.lips.t3) / 2)[channel(t, name)];
+}
+
+TEST(ContextRules, VowelsSpreadOntoTheirConsonants) {
+  // casă: the a already shapes the lips during c, and still during s.
+  const Utterance u = phonemize("casă");
+  const Tracks t = animate(u);
+  EXPECT_GT(during(t, u, "k", "viseme.a"), 0.05f);
+  EXPECT_GT(during(t, u, "s", "viseme.a"), 0.0f);
+}
+
+TEST(ContextRules, LipsRoundBeforeOAndUEvenOnALabial) {
+  // pom: the p closes the lips and they are already rounding for the o.
+  const Utterance u = phonemize("pom");
+  const Tracks t = animate(u);
+  EXPECT_GE(during(t, u, "p", "viseme.p_b_m"), 0.9f);
+  EXPECT_GT(during(t, u, "p", "viseme.o"), 0.0f);
+}
+
+TEST(ContextRules, SemivowelOBeforeALooksLikeASlightU) {
+  // leoaică: the semivowel o̯ is only a slight rounding, with the a already opening the jaw;
+  // in cașalot the o is a full vowel.
+  const Utterance leo = phonemize("leoaică");
+  const Tracks t = animate(leo);
+  EXPECT_LT(during(t, leo, "o̯", "viseme.semi_o"), 0.7f);
+  EXPECT_GT(during(t, leo, "o̯", "viseme.a"), 0.1f);
+  EXPECT_EQ(during(t, leo, "o̯", "viseme.o"), 0.0f);
+  const Utterance cas = phonemize("cașalot");
+  EXPECT_GE(during(animate(cas), cas, "o", "viseme.o"), 0.9f);
+}
+
+TEST(ContextRules, FinalNonSyllabicISpreadsTheLipsBriefly) {
+  const Utterance u = phonemize("lupi");
+  const Tracks t = animate(u);
+  const auto& semi_i = t.tracks[channel(t, "viseme.semi_i")].occurrences;
+  ASSERT_EQ(semi_i.size(), 1u);
+  EXPECT_LT(semi_i[0].alpha, 0.5);
 }
 
 }  // namespace

@@ -48,6 +48,7 @@ std::string_view context_of(const Phoneme& p, const Phoneme* next) {
   if (is_vowel(p) && is_vowel(*next)) return "hiatus";
   if (p.phoneme_class == PhonemeClass::Semivowel && is_vowel(*next)) return next->ipa == "a" ? "semivowel_before_a" : "semivowel_before_vowel";
   if (p.phoneme_class == PhonemeClass::Consonant && next->phoneme_class != PhonemeClass::Consonant) return "consonant_before_vowel";
+  if (is_vowel(p) && next->phoneme_class == PhonemeClass::Consonant) return "vowel_before_consonant";
   return "default";
 }
 
@@ -74,7 +75,8 @@ TimingTable TimingTable::load() {
       throw DataError(kFile, row.line, "expected a start, class, context or rule row with its fields");
     }
   }
-  for (const char* c : {"hiatus", "semivowel_before_a", "semivowel_before_vowel", "consonant_before_vowel", "default"})
+  for (const char* c : {"hiatus", "semivowel_before_a", "semivowel_before_vowel", "consonant_before_vowel",
+                        "vowel_before_consonant", "default"})
     if (!t.contexts_.count(c)) throw DataError(kFile, 0, std::string("context '") + c + "' is missing");
   return t;
 }
@@ -107,6 +109,10 @@ std::vector<Segment> time_segments(const Utterance& u, const TimingSettings& set
     if (inventory.channels()[c].name == "viseme.sil") sil = c;
   if (sil == inventory.channels().size()) throw DataError("visemes.tsv", 0, "viseme.sil is missing");
 
+  std::size_t semi_i = sil;
+  for (std::size_t c = 0; c < inventory.channels().size(); ++c)
+    if (inventory.channels()[c].name == "viseme.semi_i") semi_i = c;
+  const ClassTiming& semivowel = table.timing("semivowel");
   std::vector<Segment> segments;
   segments.reserve(u.phonemes.size());
   Seconds last1 = table.start_last1 * scale, last2 = table.start_last2 * scale;
@@ -144,6 +150,13 @@ std::vector<Segment> time_segments(const Utterance& u, const TimingSettings& set
     o.omega2 = c.omega2;
     s.tongue_knots = o;
     s.tongue_knots.alpha = 1.0;  // the tongue is never reduced (paper, section 3)
+    if (p.ipa.ends_with("ʲ")) {
+      // The [ʲ] of a final non-syllabic i (lupi, faci): the lips spread briefly as the consonant ends.
+      s.palatal = true;
+      s.palatal_viseme = semi_i;
+      s.palatal_knots = {o.t2, o.t3, o.t3 + Seconds{semivowel.q1 * scale}, o.t4 + Seconds{semivowel.q2 * scale},
+                         semivowel.alpha * 0.5, 1.0, 1.0};
+    }
     const Phoneme* next = i + 1 < u.phonemes.size() ? &u.phonemes[i + 1] : nullptr;
     const ContextTiming& context = table.context(context_of(p, next));
     // The next phoneme starts no earlier than this one and rises at least until its own start.

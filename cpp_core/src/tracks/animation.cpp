@@ -43,7 +43,8 @@ Tracks animate(const Utterance& u, const AnimationSettings& settings) {
   for (const Segment& s : segments) {
     t.tracks[s.viseme].occurrences.push_back(s.lips);
     if (s.has_tongue) t.tracks[s.tongue].occurrences.push_back(s.tongue_knots);
-    t.duration = std::max(t.duration, std::max(s.lips.t4, s.tongue_knots.t4));
+    if (s.palatal) t.tracks[s.palatal_viseme].occurrences.push_back(s.palatal_knots);
+    t.duration = std::max({t.duration, s.lips.t4, s.tongue_knots.t4, s.palatal ? s.palatal_knots.t4 : Seconds{0.0}});
     t.phonemes.push_back({s.phoneme, s.lips.t1, s.lips.t3});
   }
   std::vector<std::pair<Seconds, Seconds>> phoneme_times;

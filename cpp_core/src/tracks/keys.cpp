@@ -112,12 +112,35 @@ KeySet fit_keys(const Tracks& tracks, double tolerance) {
           if (error > worst) { worst = error; worst_frame = f; }
         }
         if (worst > tolerance) inserts.push_back(worst_frame);
-        else out.max_error = std::max(out.max_error, worst);
       }
       if (inserts.empty()) break;
       at_frames.insert(at_frames.end(), inserts.begin(), inserts.end());
       std::sort(at_frames.begin(), at_frames.end());
     }
+    // Then drop every key the curve can do without: merge its two segments and refit.
+    auto segment_error = [&](const Key& a, const Key& b, std::size_t fa, std::size_t fb) {
+      double worst = 0.0;
+      for (std::size_t f = fa + 1; f < fb; ++f)
+        worst = std::max(worst, std::abs(hermite(a, b, static_cast<double>(f) / kCheckRate) - at(c, f)));
+      return worst;
+    };
+    for (std::size_t k = 1; k + 1 < keys.size();) {
+      Key a = keys[k - 1], b = keys[k + 1];
+      set_handles(a, b, slope(c, at_frames[k - 1]), slope(c, at_frames[k + 1]));
+      fit_handles(a, b, [&](std::size_t f) { return at(c, f); }, at_frames[k - 1], at_frames[k + 1]);
+      if (segment_error(a, b, at_frames[k - 1], at_frames[k + 1]) <= tolerance) {
+        // Keep the neighbours' other handles; take the refitted inner ones.
+        keys[k - 1].right_time = a.right_time, keys[k - 1].right_value = a.right_value;
+        keys[k + 1].left_time = b.left_time, keys[k + 1].left_value = b.left_value;
+        keys.erase(keys.begin() + static_cast<std::ptrdiff_t>(k));
+        at_frames.erase(at_frames.begin() + static_cast<std::ptrdiff_t>(k));
+      } else {
+        ++k;
+      }
+    }
+    for (std::size_t k = 0; k + 1 < keys.size(); ++k)
+      out.max_error = std::max(out.max_error, segment_error(keys[k], keys[k + 1], at_frames[k], at_frames[k + 1]));
+
     // Keys inside a run of zeros add nothing an animator wants to see, nor do the zeros before
     // the channel first moves and after it last rests.
     std::vector<Key> kept;

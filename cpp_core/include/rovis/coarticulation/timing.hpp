@@ -59,6 +59,9 @@ struct Segment {
   std::string_view timing_class;
   Occurrence lips;            // the viseme occurrence
   Occurrence tongue_knots;    // alpha 1 always
+  bool palatal = false;       // a palatalized consonant (pʲ): a brief viseme.semi_i at its end
+  std::size_t palatal_viseme = 0;
+  Occurrence palatal_knots;
 };
 
 struct TimingSettings {
