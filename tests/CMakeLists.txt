@@ -33,6 +33,12 @@ add_test(NAME python.example_describe_text
 set_tests_properties(python.example_describe_text PROPERTIES LABELS python
   ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python" PASS_REGULAR_EXPRESSION "viseme.a at 25 fps: 0.00 ")
 
+add_test(NAME python.example_plot_dominance
+  COMMAND ${Python_EXECUTABLE} "${PROJECT_SOURCE_DIR}/examples/plot_dominance.py" cașalot leoaică
+          -o "${CMAKE_CURRENT_BINARY_DIR}/dominance.png")
+set_tests_properties(python.example_plot_dominance PROPERTIES LABELS python
+  ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python" PASS_REGULAR_EXPRESSION "wrote .*dominance.png")
+
 # Every Blender lane runs the same add-on tests through the same harness, and proves the
 # harness once per lane: a deliberately failing test must turn the run red (expect_failure.py
 # checks both the non-zero exit and that the failure was that assertion, inside Blender).
