@@ -84,10 +84,11 @@ void declare_tracks(py::module_& m) {
 
   m.def(
       "animate",
-      [](const std::string& text, double rate, const std::string& model, double emotion_intensity, bool blinks,
-         std::uint64_t seed) {
+      [](const std::string& text, double rate, double syllables_per_second, const std::string& model,
+         double emotion_intensity, bool blinks, std::uint64_t seed) {
         AnimationSettings settings;
         settings.rate = rate;
+        settings.syllables_per_second = syllables_per_second;
         settings.model = parse_model(model);
         settings.expressions.emotion_scale = emotion_intensity;
         settings.expressions.blinks = blinks;
@@ -99,7 +100,7 @@ void declare_tracks(py::module_& m) {
         }
         return tracks;
       },
-      py::arg("text"), py::kw_only(), py::arg("rate") = 1.0, py::arg("model") = "paper", py::arg("emotion_intensity") = 1.0,
+      py::arg("text"), py::kw_only(), py::arg("rate") = 1.0, py::arg("syllables_per_second") = 0.0, py::arg("model") = "paper", py::arg("emotion_intensity") = 1.0,
       py::arg("blinks") = true, py::arg("seed") = 1,
       "Romanian text to viseme, tongue, emotion, blink and cue tracks. Raises InputError for "
       "unreadable text and Error for bad settings (a rate <= 0).");

@@ -21,7 +21,8 @@ constexpr std::string_view kUsage =
     "  phonemize [--json]   read UTF-8 lines from stdin; for each, print\n"
     "                       input<TAB>syl-la-bles<TAB>IPA segments separated by spaces\n"
     "                       (--json: one JSON object per line with classes, spans, events)\n"
-    "  tracks [--fps N] [--rate R] [--model paper|cohen-massaro] [--format json|csv]\n"
+    "  tracks [--fps N] [--rate R | --syllables-per-second S] [--model paper|cohen-massaro]\n"
+    "         [--format json|csv]\n"
     "         [--sample | --keys [--tolerance T]] [TEXT]\n"
     "                       the tracks of TEXT (or stdin): samples at N fps (default 24), or\n"
     "                       Bezier keys within T (default 0.01); JSON schema in docs/tracks.md\n"
@@ -73,6 +74,7 @@ int phonemize_lines(bool json) {
 int tracks_command(int argc, char** argv) {
   double fps = 24.0, rate = 1.0, tolerance = 0.01;
   std::string model = "paper";
+  double syllables_per_second = 0.0;
   bool keys = false;
   std::string format = "json", text;
   bool have_text = false;
@@ -89,6 +91,7 @@ int tracks_command(int argc, char** argv) {
     else if (arg == "--keys") keys = true;
     else if (arg == "--tolerance") tolerance = std::stod(value("--tolerance"));
     else if (arg == "--model") model = value("--model");
+    else if (arg == "--syllables-per-second") syllables_per_second = std::stod(value("--syllables-per-second"));
     else if (arg.starts_with("--")) throw std::invalid_argument("unknown option " + std::string(arg));
     else {
       if (have_text) text += ' ';
@@ -105,6 +108,7 @@ int tracks_command(int argc, char** argv) {
   rovis::AnimationSettings settings;
   settings.rate = rate;
   settings.model = rovis::parse_model(model);
+  settings.syllables_per_second = syllables_per_second;
   const rovis::Tracks t = rovis::animate(u, settings);
   if (keys && format != "json") throw std::invalid_argument("--keys writes JSON only");
   std::string out;

@@ -334,3 +334,21 @@ TEST(ContextRules, FinalNonSyllabicISpreadsTheLipsBriefly) {
 
 }  // namespace
 }  // namespace rovis
+
+namespace rovis {
+namespace {
+
+TEST(Timing, SyllablesPerSecondSetsThePaceWithinWords) {
+  const Utterance u = phonemize("Dimineața bunicul ieșea în grădină și privea cerul");
+  AnimationSettings settings;
+  settings.syllables_per_second = 4.0;
+  const Tracks t = animate(u, settings);
+  double speaking = 0.0;
+  for (const TimedWord& w : t.words) speaking += (w.end - w.start).count();
+  EXPECT_NEAR(static_cast<double>(u.syllables.size()) / speaking, 4.0, 0.2);
+  settings.syllables_per_second = -1.0;
+  EXPECT_THROW(animate(u, settings), Error);
+}
+
+}  // namespace
+}  // namespace rovis

@@ -33,7 +33,18 @@ Model parse_model(std::string_view name) {
 
 Tracks animate(const Utterance& u, const AnimationSettings& settings) {
   const Inventory& inventory = Inventory::romanian();
-  std::vector<Segment> segments = time_segments(u, TimingSettings{settings.rate}, inventory);
+  double rate = settings.rate;
+  if (settings.syllables_per_second < 0.0) throw Error("syllables per second must be positive");
+  if (settings.syllables_per_second > 0.0) {
+    // Measure the pace within words at rate 1, then scale to the asked one.
+    const auto probe = time_segments(u, TimingSettings{1.0}, inventory);
+    double speaking = 0.0;
+    for (const Word& w : u.words)
+      if (w.phonemes_end > w.phonemes_begin)
+        speaking += (probe[w.phonemes_end - 1].lips.t3 - probe[w.phonemes_begin].lips.t1).count();
+    if (speaking > 0.0) rate = settings.syllables_per_second / (static_cast<double>(u.syllables.size()) / speaking);
+  }
+  std::vector<Segment> segments = time_segments(u, TimingSettings{rate}, inventory);
   if (settings.model == Model::Paper) apply_context_rules(segments, u);
 
   Tracks t;

@@ -31,7 +31,8 @@ enum class Model : std::uint8_t {
 Model parse_model(std::string_view name);
 
 struct AnimationSettings {
-  double rate = 1.0;  // speech rate factor
+  double rate = 1.0;                 // speech rate factor
+  double syllables_per_second = 0;   // if > 0: the pace within words, in place of `rate`
   Model model = Model::Paper;
   ExpressionSettings expressions;
 };
