@@ -76,6 +76,7 @@ void declare_tracks(py::module_& m) {
         for (const auto& w : t.words) out.emplace_back(w.word, w.start.count(), w.end.count());
         return out;
       }, "(word index, start, end) for each spoken word")
+      .def_property_readonly("diagnostics", [](const Tracks& t) { return t.diagnostics; })
       .def_property_readonly("phonemes", [](const Tracks& t) {
         std::vector<std::tuple<std::uint32_t, double, double>> out;
         for (const auto& p : t.phonemes) out.emplace_back(p.phoneme, p.start.count(), p.end.count());

@@ -56,6 +56,12 @@ def test_tracks_json_follows_the_documented_schema():
         assert sum(c["samples"][k] for c in doc["channels"] if c["group"] == "viseme") <= 1.0 + 1e-5
 
 
+def test_tracks_reports_skipped_symbols():
+    doc = json.loads(run("tracks", "--keys", "Bună 😀 ziua").stdout)
+    assert doc["diagnostics"][0]["column"] == 6
+    assert any(c["keys"] for c in doc["channels"])
+
+
 def test_tracks_csv_and_bad_settings():
     lines = run("tracks", "--format", "csv", "--fps", "10", "apa").stdout.splitlines()
     assert lines[0].startswith("time,viseme.sil,viseme.a")

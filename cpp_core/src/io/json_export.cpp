@@ -88,6 +88,12 @@ nlohmann::ordered_json timeline_json(const Tracks& t, const Utterance& u) {
   }
   return {{"words", std::move(words)}, {"phonemes", std::move(phonemes)}};
 }
+
+nlohmann::ordered_json diagnostics_json(const Tracks& t) {
+  auto out = nlohmann::ordered_json::array();
+  for (const auto& d : t.diagnostics) out.push_back({{"message", d.message}, {"line", d.where.line}, {"column", d.where.column}});
+  return out;
+}
 }  // namespace
 
 std::string animation_to_json(const Tracks& t, const Utterance& u, const SampledTracks& s) {
@@ -99,7 +105,7 @@ std::string animation_to_json(const Tracks& t, const Utterance& u, const Sampled
     channels.push_back({{"name", t.channels[c].name}, {"group", t.channels[c].group}, {"samples", std::move(samples)}});
   }
   const ordered_json doc{{"fps", s.fps}, {"duration", t.duration.count()}, {"channels", std::move(channels)},
-                         {"timeline", timeline_json(t, u)}};
+                         {"timeline", timeline_json(t, u)}, {"diagnostics", diagnostics_json(t)}};
   return doc.dump();
 }
 
@@ -113,7 +119,7 @@ std::string animation_keys_to_json(const Tracks& t, const Utterance& u, const Ke
     channels.push_back({{"name", t.channels[ck.channel].name}, {"group", t.channels[ck.channel].group}, {"keys", std::move(list)}});
   }
   const ordered_json doc{{"fps", fps}, {"duration", t.duration.count()}, {"channels", std::move(channels)},
-                         {"timeline", timeline_json(t, u)}};
+                         {"timeline", timeline_json(t, u)}, {"diagnostics", diagnostics_json(t)}};
   return doc.dump();
 }
 

@@ -67,6 +67,7 @@ Tracks animate(const Utterance& u, const AnimationSettings& settings) {
   }
   t.index_occurrences();
   t.model_ = settings.model;
+  t.diagnostics = u.script.diagnostics;
   if (settings.model == Model::CohenMassaro) {
     // The same knots, read as Cohen and Massaro's parameters: the peak at the middle of the
     // hold, the rates so that dominance falls to alpha/e at the occurrence's start and end.

@@ -44,6 +44,7 @@ class Tracks {
   Seconds duration{0.0};
   std::vector<TimedPhoneme> phonemes;   // pauses included
   std::vector<TimedWord> words;
+  std::vector<Diagnostic> diagnostics;  // from the text (skipped symbols...) and the engine
 
   // Weights of every channel at `t`; the visemes, and the emotions, each sum to <= 1 (eq. 5).
   std::vector<float> weights_at(Seconds t) const;
