@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "rovis/core/tsv.hpp"
+#include "split_words.hpp"
 
 namespace rovis {
 
@@ -409,7 +410,7 @@ class ScriptParser {
       if (!same) continue;
       const char32_t after = code(at_ + abbreviation.size());
       if (is_letter(after) || is_digit(after)) continue;
-      add_spelled_words(split(words), span(at_, at_ + abbreviation.size()));
+      add_spelled_words(split_words(words), span(at_, at_ + abbreviation.size()));
       at_ += abbreviation.size();
       // "etc." at the end of a sentence also ends it.
       if (abbreviation.back() == U'.' && (at_ >= units_.size() || code(at_) == U'\n'))
@@ -417,18 +418,6 @@ class ScriptParser {
       return true;
     }
     return false;
-  }
-
-  static std::vector<std::string> split(const std::string& words) {
-    std::vector<std::string> out;
-    std::size_t start = 0;
-    while (start <= words.size()) {
-      std::size_t space = words.find(' ', start);
-      if (space == std::string::npos) space = words.size();
-      if (space > start) out.push_back(words.substr(start, space - start));
-      start = space + 1;
-    }
-    return out;
   }
 
   void add_spelled_words(const std::vector<std::string>& words, Span source) {

@@ -7,6 +7,7 @@
 #include "rovis/core/error.hpp"
 #include "rovis/core/tsv.hpp"
 #include "rovis/text/markup.hpp"
+#include "split_words.hpp"
 
 namespace rovis {
 namespace {
@@ -97,16 +98,6 @@ const NumberTables& tables() {
 
 enum class Form { Counting, Feminine, BeforeMultiple };
 
-void split_words(const std::string& phrase, std::vector<std::string>& out) {
-  std::size_t start = 0;
-  while (start < phrase.size()) {
-    std::size_t space = phrase.find(' ', start);
-    if (space == std::string::npos) space = phrase.size();
-    if (space > start) out.push_back(phrase.substr(start, space - start));
-    start = space + 1;
-  }
-}
-
 void below_hundred(std::uint64_t n, Form form, std::vector<std::string>& out) {
   const auto& t = tables();
   if (n < 20) {
@@ -189,10 +180,6 @@ std::vector<std::string> ordinal_words(std::uint64_t value, bool feminine) {
 }
 
 // Used by markup.cpp for "virgulă", "la sută", "minus".
-std::vector<std::string> number_phrase(std::string_view key) {
-  std::vector<std::string> out;
-  split_words(tables().words.at(std::string(key)), out);
-  return out;
-}
+std::vector<std::string> number_phrase(std::string_view key) { return split_words(tables().words.at(std::string(key))); }
 
 }  // namespace rovis

@@ -8,7 +8,7 @@
 
 namespace rovis {
 
-void normalize_viseme_weights(std::vector<float>& weights, const std::vector<bool>& priority) {
+void normalize_group_weights(std::vector<float>& weights, const std::vector<bool>& priority) {
   double total = 0.0, kept = 0.0;
   for (std::size_t i = 0; i < weights.size(); ++i) {
     total += weights[i];
@@ -135,7 +135,7 @@ void Tracks::normalize_groups(float* all) const {
     if (sum <= 1.0) continue;
     group.assign(all + g.begin, all + g.end);
     priority.assign(priority_.begin() + static_cast<std::ptrdiff_t>(g.begin), priority_.begin() + static_cast<std::ptrdiff_t>(g.end));
-    normalize_viseme_weights(group, priority);
+    normalize_group_weights(group, priority);
     std::copy(group.begin(), group.end(), all + g.begin);
   }
 }

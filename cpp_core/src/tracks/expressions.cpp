@@ -77,7 +77,8 @@ std::vector<Seconds> blink_starts(Seconds duration, std::uint64_t seed, double g
 std::vector<ExpressionTrack> expression_tracks(const Utterance& u, const std::vector<std::pair<Seconds, Seconds>>& phoneme_times,
                                                Seconds duration, const ExpressionSettings& settings, const TimingTable& table) {
   if (settings.emotion_scale < 0.0) throw Error("the emotion intensity must not be negative");
-  std::vector<ExpressionTrack> tracks = load_expression_channels();
+  static const std::vector<ExpressionTrack> channels = load_expression_channels();  // parsed once
+  std::vector<ExpressionTrack> tracks = channels;
   const TokenClock clock(u, phoneme_times);
 
   // Emotions: from the opening tag to the closing one, rise and fall from timing.tsv.

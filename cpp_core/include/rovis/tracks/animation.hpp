@@ -84,6 +84,6 @@ Tracks animate(const Utterance& u, const AnimationSettings& settings = {});
 // channels keep theirs and the others share what is left in proportion. For the visemes the lip
 // closures (viseme.p_b_m, viseme.f_v) have priority; other groups (two overlapping emotions)
 // have none and are scaled in proportion. `weights` holds one group's raw weights.
-void normalize_viseme_weights(std::vector<float>& weights, const std::vector<bool>& priority);
+void normalize_group_weights(std::vector<float>& weights, const std::vector<bool>& priority);
 
 }  // namespace rovis
