@@ -1,14 +1,17 @@
 // libFuzzer target for the whole text pipeline: bytes -> normalize -> markup -> syllables ->
-// phonemes -> JSON. Bad input may only raise InputError; anything else is a bug. Build and run
+// phonemes -> JSON, and on to the engine's tracks (timing, context rules, expressions, a short
+// sample). Bad input may only raise InputError; anything else is a bug. Build and run
 // with scripts/fuzz (clang's -fsanitize=fuzzer,address,undefined).
 #include <cstddef>
 #include <cstdint>
+#include <algorithm>
 #include <cstdlib>
 #include <string_view>
 
 #include "rovis/core/error.hpp"
 #include "rovis/io/json_export.hpp"
 #include "rovis/phonology/phonemize.hpp"
+#include "rovis/tracks/animation.hpp"
 
 namespace {
 // The invariants a user relies on: spans inside the text, indices inside their tables.
@@ -33,6 +36,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const rovis::Utterance u = rovis::phonemize(text);
     check(u);
     (void)rovis::utterance_to_json(u);
+    const rovis::Tracks t = rovis::animate(u);
+    if (!(t.duration.count() >= 0.0) || t.channels.size() != t.tracks.size()) std::abort();
+    // Sampled weights stay in [0, 1] (a few frames are enough to exercise the evaluation).
+    const auto sampled = t.sample(10.0, rovis::Seconds{0.0}, std::min(t.duration, rovis::Seconds{5.0}));
+    for (float w : sampled.weights)
+      if (!(w >= 0.0f && w <= 1.0f + 1e-5f)) std::abort();
   } catch (const rovis::InputError&) {
     // Bad input is expected; the message must still be printable.
   }
