@@ -113,6 +113,7 @@ std::vector<Segment> time_segments(const Utterance& u, const TimingSettings& set
   for (std::size_t c = 0; c < inventory.channels().size(); ++c)
     if (inventory.channels()[c].name == "viseme.semi_i") semi_i = c;
   const ClassTiming& semivowel = table.timing("semivowel");
+  const Seconds pause_release{table.rule("pause_release") * scale};
   std::vector<Segment> segments;
   segments.reserve(u.phonemes.size());
   Seconds last1 = table.start_last1 * scale, last2 = table.start_last2 * scale;
@@ -128,7 +129,7 @@ std::vector<Segment> time_segments(const Utterance& u, const TimingSettings& set
       s.timing_class = "pause";
       s.lips = {last1, std::max(last1, last2), {}, {}, 1.0, 1.0, 1.0};
       s.lips.t3 = s.lips.t2 + Seconds{p.pause_seconds * scale};
-      s.lips.t4 = s.lips.t3 + Seconds{table.rule("pause_release") * scale};
+      s.lips.t4 = s.lips.t3 + pause_release;
       last1 = s.lips.t3;
       last2 = s.lips.t4;
       segments.push_back(s);

@@ -29,9 +29,18 @@ std::string letters_to_json(std::span<const Letter> letters) {
   return doc.dump();
 }
 
+namespace {
+nlohmann::ordered_json span(const Span& s) { return nlohmann::ordered_json::array({s.begin, s.end}); }
+
+nlohmann::ordered_json diagnostics_json(const std::vector<Diagnostic>& diagnostics) {
+  auto out = nlohmann::ordered_json::array();
+  for (const auto& d : diagnostics) out.push_back({{"message", d.message}, {"line", d.where.line}, {"column", d.where.column}});
+  return out;
+}
+}  // namespace
+
 std::string utterance_to_json(const Utterance& u) {
   using nlohmann::ordered_json;
-  auto span = [](const Span& s) { return ordered_json::array({s.begin, s.end}); };
   ordered_json words = ordered_json::array();
   for (const auto& w : u.words) {
     ordered_json phonemes = ordered_json::array();
@@ -63,17 +72,14 @@ std::string utterance_to_json(const Utterance& u) {
     }
     events.push_back(std::move(e));
   }
-  ordered_json diagnostics = ordered_json::array();
-  for (const auto& d : u.script.diagnostics)
-    diagnostics.push_back({{"message", d.message}, {"line", d.where.line}, {"column", d.where.column}});
-  const ordered_json doc{{"words", std::move(words)}, {"events", std::move(events)}, {"diagnostics", std::move(diagnostics)}};
+  const ordered_json doc{{"words", std::move(words)}, {"events", std::move(events)},
+                         {"diagnostics", diagnostics_json(u.script.diagnostics)}};
   return doc.dump();
 }
 
 namespace {
 nlohmann::ordered_json timeline_json(const Tracks& t, const Utterance& u) {
   using nlohmann::ordered_json;
-  auto span = [](const Span& sp) { return ordered_json::array({sp.begin, sp.end}); };
   ordered_json words = ordered_json::array();
   for (const auto& w : t.words)
     words.push_back({{"text", to_utf8(u.script.word(u.script.tokens[u.words[w.word].token]))},
@@ -89,11 +95,6 @@ nlohmann::ordered_json timeline_json(const Tracks& t, const Utterance& u) {
   return {{"words", std::move(words)}, {"phonemes", std::move(phonemes)}};
 }
 
-nlohmann::ordered_json diagnostics_json(const Tracks& t) {
-  auto out = nlohmann::ordered_json::array();
-  for (const auto& d : t.diagnostics) out.push_back({{"message", d.message}, {"line", d.where.line}, {"column", d.where.column}});
-  return out;
-}
 }  // namespace
 
 std::string animation_to_json(const Tracks& t, const Utterance& u, const SampledTracks& s) {
@@ -105,7 +106,7 @@ std::string animation_to_json(const Tracks& t, const Utterance& u, const Sampled
     channels.push_back({{"name", t.channels[c].name}, {"group", t.channels[c].group}, {"samples", std::move(samples)}});
   }
   const ordered_json doc{{"fps", s.fps}, {"duration", t.duration.count()}, {"channels", std::move(channels)},
-                         {"timeline", timeline_json(t, u)}, {"diagnostics", diagnostics_json(t)}};
+                         {"timeline", timeline_json(t, u)}, {"diagnostics", diagnostics_json(t.diagnostics)}};
   return doc.dump();
 }
 
@@ -119,7 +120,7 @@ std::string animation_keys_to_json(const Tracks& t, const Utterance& u, const Ke
     channels.push_back({{"name", t.channels[ck.channel].name}, {"group", t.channels[ck.channel].group}, {"keys", std::move(list)}});
   }
   const ordered_json doc{{"fps", fps}, {"duration", t.duration.count()}, {"channels", std::move(channels)},
-                         {"timeline", timeline_json(t, u)}, {"diagnostics", diagnostics_json(t)}};
+                         {"timeline", timeline_json(t, u)}, {"diagnostics", diagnostics_json(t.diagnostics)}};
   return doc.dump();
 }
 
