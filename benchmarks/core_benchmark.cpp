@@ -1,6 +1,8 @@
 // Throughput of the stages that exist so far, on inputs sized like real dialogue.
 #include <benchmark/benchmark.h>
 
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -59,6 +61,45 @@ void BM_TextToKeys(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(rovis::fit_keys(rovis::animate(rovis::phonemize(text))).key_count);
 }
 BENCHMARK(BM_TextToKeys)->Unit(benchmark::kMillisecond);
+
+// benchmarks/running_text.txt repeated to about N words: the 200,000-word text.
+std::string running_text(std::size_t words) {
+  std::ifstream in(ROVIS_RUNNING_TEXT);
+  std::stringstream sample;
+  sample << in.rdbuf();
+  const std::string once = sample.str();
+  std::size_t per_copy = 0;
+  std::istringstream count(once);
+  for (std::string w; count >> w;) ++per_copy;
+  std::string text;
+  for (std::size_t n = 0; n < words && per_copy > 0; n += per_copy) text += once;
+  return text;
+}
+
+// The stages of text -> keys on the text, apart and together (goal: <= 1 s in all).
+void BM_RunningTextPhonemize(benchmark::State& state) {
+  const std::string text = running_text(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(rovis::phonemize(text).phonemes.data());
+}
+void BM_RunningTextAnimate(benchmark::State& state) {
+  const rovis::Utterance u = rovis::phonemize(running_text(static_cast<std::size_t>(state.range(0))));
+  for (auto _ : state) benchmark::DoNotOptimize(rovis::animate(u).duration);
+}
+void BM_RunningTextFitKeys(benchmark::State& state) {
+  const rovis::Tracks t = rovis::animate(rovis::phonemize(running_text(static_cast<std::size_t>(state.range(0)))));
+  rovis::KeySet keys;
+  for (auto _ : state) benchmark::DoNotOptimize((keys = rovis::fit_keys(t)).key_count);
+  state.counters["keys/occurrence"] = static_cast<double>(keys.key_count) / static_cast<double>(keys.occurrence_count);
+  state.counters["max error"] = keys.max_error;
+}
+void BM_RunningTextToKeys(benchmark::State& state) {
+  const std::string text = running_text(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(rovis::fit_keys(rovis::animate(rovis::phonemize(text))).key_count);
+}
+BENCHMARK(BM_RunningTextPhonemize)->Arg(200000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RunningTextAnimate)->Arg(200000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RunningTextFitKeys)->Arg(2000)->Arg(200000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RunningTextToKeys)->Arg(200000)->Unit(benchmark::kMillisecond);
 
 // 40 channels, one occurrence every 80 ms each, one minute at 60 fps.
 void BM_SampleTracks(benchmark::State& state) {

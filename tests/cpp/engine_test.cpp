@@ -237,22 +237,29 @@ namespace rovis {
 namespace {
 
 TEST(Keys, StayWithinToleranceOfTheSampledCurveWithFewKeysPerOccurrence) {
-  const Tracks t = animate(phonemize("<vesel> Bună ziua! Ce mai faci? <vesel> Croitorul coase o haină."));
-  const KeySet keys = fit_keys(t, 0.01);
-  // Check at 1 kHz, finer than the fit's own check rate.
-  const SampledTracks fine = t.sample(1000.0);
-  double worst = 0.0;
-  for (const ChannelKeys& ck : keys.channels) {
-    for (std::size_t f = 0; f < fine.frame_count; ++f) {
-      const double truth = fine.at(f, ck.channel);
-      const double keyed = ck.keys.empty() ? 0.0 : evaluate_keys(ck.keys, static_cast<double>(f) / 1000.0);
-      worst = std::max(worst, std::abs(truth - keyed));
+  // Both models: the paper's curves have corners where eq. 5 starts scaling and where two
+  // occurrences of one channel cross; Cohen-Massaro's at every peak.
+  for (const Model model : {Model::Paper, Model::CohenMassaro}) {
+    AnimationSettings settings;
+    settings.model = model;
+    const Tracks t = animate(phonemize("<vesel> Bună ziua! Ce mai faci? <vesel> Croitorul coase o haină."), settings);
+    const KeySet keys = fit_keys(t, 0.01);
+    // Check at 1 kHz, finer than the fit's own check points.
+    const SampledTracks fine = t.sample(1000.0);
+    double worst = 0.0;
+    for (const ChannelKeys& ck : keys.channels) {
+      for (std::size_t f = 0; f < fine.frame_count; ++f) {
+        const double truth = fine.at(f, ck.channel);
+        const double keyed = ck.keys.empty() ? 0.0 : evaluate_keys(ck.keys, static_cast<double>(f) / 1000.0);
+        worst = std::max(worst, std::abs(truth - keyed));
+      }
     }
+    EXPECT_LE(worst, 0.01) << "the keyed curves follow the engine's within the tolerance";
+    const double per_occurrence = static_cast<double>(keys.key_count) / static_cast<double>(keys.occurrence_count);
+    // Cohen-Massaro never rests at 0, so a channel keeps some keys between its occurrences.
+    EXPECT_LE(per_occurrence, model == Model::Paper ? 5.0 : 6.0);
+    EXPECT_THROW(fit_keys(t, 0.0), Error);
   }
-  EXPECT_LE(worst, 0.012) << "the keyed curves follow the engine's";
-  const double per_occurrence = static_cast<double>(keys.key_count) / static_cast<double>(keys.occurrence_count);
-  EXPECT_LE(per_occurrence, 5.0);
-  EXPECT_THROW(fit_keys(t, 0.0), Error);
 }
 
 }  // namespace

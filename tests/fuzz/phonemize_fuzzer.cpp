@@ -1,15 +1,17 @@
 // libFuzzer target for the whole text pipeline: bytes -> normalize -> markup -> syllables ->
 // phonemes -> JSON, and on to the engine's tracks (timing, context rules, expressions, a short
-// sample). Bad input may only raise InputError; anything else is a bug. Build and run
+// sample, keys). Bad input may only raise InputError; anything else is a bug. Build and run
 // with scripts/fuzz (clang's -fsanitize=fuzzer,address,undefined).
 #include <cstddef>
 #include <cstdint>
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <string_view>
 
 #include "rovis/core/error.hpp"
 #include "rovis/io/json_export.hpp"
+#include "rovis/tracks/keys.hpp"
 #include "rovis/phonology/phonemize.hpp"
 #include "rovis/tracks/animation.hpp"
 
@@ -42,6 +44,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const auto sampled = t.sample(10.0, rovis::Seconds{0.0}, std::min(t.duration, rovis::Seconds{5.0}));
     for (float w : sampled.weights)
       if (!(w >= 0.0f && w <= 1.0f + 1e-5f)) std::abort();
+    // Keys come in time order with finite values, within the tolerance where they were checked
+    // (for short texts: fitting is slow under the sanitizers and long inputs add nothing new).
+    if (t.duration > rovis::Seconds{5.0}) return 0;
+    const rovis::KeySet keys = rovis::fit_keys(t);
+    if (!(keys.max_error <= 0.01)) std::abort();
+    for (const auto& channel : keys.channels)
+      for (std::size_t k = 0; k < channel.keys.size(); ++k)
+        if (!std::isfinite(channel.keys[k].value) || (k > 0 && channel.keys[k].time < channel.keys[k - 1].time)) std::abort();
   } catch (const rovis::InputError&) {
     // Bad input is expected; the message must still be printable.
   }

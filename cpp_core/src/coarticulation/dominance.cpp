@@ -11,7 +11,8 @@ constexpr double kHalfPi = std::numbers::pi / 2.0;
 
 // Eq. 6, rising part, for tau in [0, 1]: a cosine ease-in blended into a sine ease-out.
 double rise(double tau, double omega) {
-  const double blend = std::pow(tau, omega);
+  // pow is most of the cost of a curve; the common exponents need none.
+  const double blend = omega == 1.0 ? tau : omega == 2.0 ? tau * tau : std::pow(tau, omega);
   return (1.0 - blend) * (1.0 - std::cos(kHalfPi * tau)) + blend * std::sin(kHalfPi * tau);
 }
 

@@ -160,6 +160,27 @@ void Tracks::cohen_massaro_visemes(Seconds time, float* weights) const {
   for (const auto& [channel, d] : contributions) weights[channel] += static_cast<float>(d / total);
 }
 
+double Tracks::cohen_massaro_share(std::size_t channel, Seconds time) const {
+  // As cohen_massaro_visemes, for one channel: its shares sum to 1 with the others', so eq. 5
+  // leaves them as they are.
+  const double t = time.count();
+  auto it = std::lower_bound(dominances_.begin(), dominances_.end(), t - 3.0, [](const Dominance& d, double x) { return d.centre < x; });
+  double own = 0.0, total = 0.0;
+  for (; it != dominances_.end() && it->centre <= t + 3.0; ++it) {
+    const double offset = t - it->centre;
+    const double d = it->alpha * std::exp(-(offset < 0 ? it->theta_before : it->theta_after) * std::abs(offset));
+    total += d;
+    if (it->channel == channel) own += d;
+  }
+  return total > 0.0 ? static_cast<double>(static_cast<float>(own / total)) : 0.0;
+}
+
+int Tracks::dominance_centres_before(Seconds time) const {
+  const auto it = std::upper_bound(dominances_.begin(), dominances_.end(), time.count(),
+                                   [](double t, const Dominance& d) { return t < d.centre; });
+  return static_cast<int>(it - dominances_.begin());
+}
+
 std::vector<float> Tracks::weights_at(Seconds time) const {
   std::vector<float> all(channels.size());
   for (std::size_t c = 0; c < channels.size(); ++c) all[c] = static_cast<float>(raw_weight(c, time));

@@ -2,50 +2,255 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <map>
+#include <utility>
 
 #include "rovis/core/error.hpp"
 
 namespace rovis {
 namespace {
 
-constexpr double kCheckRate = 480.0;  // Hz: ten samples per 20 ms, finer than any frame rate used
+// Check points per second of curve (at least kMinChecks per segment): ten per 20 ms, the
+// shortest ramp the timing allows.
+constexpr double kCheckRate = 480.0;
+constexpr int kMinChecks = 6;
+constexpr int kMaxSplits = 64;  // splits at the worst point can be lopsided: room for a chain
+// The fit aims inside the tolerance, so that the curve between check points keeps within it.
+constexpr double kFitMargin = 0.8;
 
-// Hermite segment between two keys with slopes m0 and m1, as Bezier handles at a third.
-void set_handles(Key& a, Key& b, double m0, double m1) {
-  const double third = (b.time - a.time) / 3.0;
-  a.right_time = a.time + third;
-  a.right_value = a.value + m0 * third;
-  b.left_time = b.time - third;
-  b.left_value = b.value - m1 * third;
+double bezier(const Key& a, const Key& b, double time) {
+  const double span = b.time - a.time;
+  if (span <= 0.0) return b.value;
+  const double s = (time - a.time) / span, u = 1.0 - s;
+  return u * u * u * a.value + 3 * u * u * s * a.right_value + 3 * u * s * s * b.left_value + s * s * s * b.value;
 }
 
-// Least squares for the two inner control values of one segment (the handles' heights; their
-// times stay at the thirds): the Bezier is linear in them, so two normal equations solve it.
-// The handles are free, as Blender's "free" handle type allows.
-template <typename Truth>
-void fit_handles(Key& a, Key& b, Truth truth, std::size_t first, std::size_t last) {
-  if (last <= first + 1) return;
+// Handles at the thirds, so that time stays linear along the segment and only the two inner
+// heights are free (Blender's "free" handles).
+void set_flat_handles(Key& a, Key& b, double m0 = 0.0, double m1 = 0.0) {
+  const double third = (b.time - a.time) / 3.0;
+  a.right_time = a.time + third, a.right_value = a.value + m0 * third;
+  b.left_time = b.time - third, b.left_value = b.value - m1 * third;
+}
+
+// Where the curve is checked on a segment: evenly inside it, ends excluded.
+int check_count(double span) {
+  return std::max(static_cast<int>(std::ceil(span * kCheckRate)), kMinChecks);
+}
+
+// The curve at one time, and which formula made it: the occurrence that wins a max and the
+// branch of eq. 5's normalization (or, for Cohen-Massaro, the peaks passed). Where the regime
+// changes the curve has a corner.
+struct CurvePoint {
+  double value = 0.0;
+  int regime = 0;
+};
+
+struct SegmentFit {
+  double worst = 0.0;  // the largest distance from the curve at the check points
+  double worst_time = 0.0, worst_value = 0.0;
+};
+
+// Fits the Bezier from `a` to `b` to the curve: least squares on the two inner handle heights.
+template <typename Curve>
+SegmentFit fit_segment(Key& a, Key& b, const Curve& curve) {
+  set_flat_handles(a, b);
+  const auto n = static_cast<std::size_t>(check_count(b.time - a.time));
+  thread_local std::vector<double> times, values;
+  thread_local std::vector<int> regimes;
+  times.resize(n), values.resize(times.size()), regimes.resize(times.size());
   double s11 = 0, s12 = 0, s22 = 0, r1 = 0, r2 = 0;
-  for (std::size_t f = first + 1; f < last; ++f) {
-    const double s = static_cast<double>(f - first) / static_cast<double>(last - first), u = 1.0 - s;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double s = static_cast<double>(i + 1) / static_cast<double>(n + 1), u = 1.0 - s;
+    times[i] = a.time + s * (b.time - a.time);
+    const CurvePoint p = curve(times[i]);
+    values[i] = p.value, regimes[i] = p.regime;
     const double b1 = 3 * u * u * s, b2 = 3 * u * s * s;
-    const double rest = truth(f) - u * u * u * a.value - s * s * s * b.value;
+    const double rest = values[i] - u * u * u * a.value - s * s * s * b.value;
     s11 += b1 * b1, s12 += b1 * b2, s22 += b2 * b2, r1 += b1 * rest, r2 += b2 * rest;
   }
   const double det = s11 * s22 - s12 * s12;
-  if (std::abs(det) < 1e-12) return;  // too few samples: keep the slope handles
-  a.right_value = (r1 * s22 - r2 * s12) / det;
+  a.right_value = (r1 * s22 - r2 * s12) / det;  // det > 0: n >= 2 distinct check points
   b.left_value = (r2 * s11 - r1 * s12) / det;
+  SegmentFit fit;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double error = std::abs(bezier(a, b, times[i]) - values[i]);
+    if (error > fit.worst) fit.worst = error, fit.worst_time = times[i], fit.worst_value = values[i];
+  }
+  // The error is largest at a corner, which the check points straddle: find and check each.
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    if (regimes[i] == regimes[i + 1]) continue;
+    double lo = times[i], hi = times[i + 1];  // bisect to the change, to 10 microseconds
+    while (hi - lo > 1e-5) {
+      const double mid = 0.5 * (lo + hi);
+      (curve(mid).regime == regimes[i] ? lo : hi) = mid;
+    }
+    const double value = curve(hi).value, error = std::abs(bezier(a, b, hi) - value);
+    if (error > fit.worst) fit.worst = error, fit.worst_time = hi, fit.worst_value = value;
+  }
+  return fit;
 }
 
-double hermite(const Key& a, const Key& b, double time) {
-  const double span = b.time - a.time;
-  if (span <= 0.0) return b.value;
-  const double s = (time - a.time) / span;
-  // Bezier with control values a, a + m0*span/3, b - m1*span/3, b (handles at thirds).
-  const double p1 = a.right_value, p2 = b.left_value;
-  const double u = 1.0 - s;
-  return u * u * u * a.value + 3 * u * u * s * p1 + 3 * u * s * s * p2 + s * s * s * b.value;
+// Fits the curve from the last key to a key at `b_time`, splitting at the worst point (often a
+// corner) while it strays more than `tolerance`. Appends the keys; returns the worst error.
+template <typename Curve>
+double fit_span(std::vector<Key>& keys, double b_time, double b_value, const Curve& curve, double tolerance, int depth = 0) {
+  Key a = keys.back(), b{b_time, b_value};
+  const SegmentFit fit = fit_segment(a, b, curve);
+  if (fit.worst > tolerance && depth < kMaxSplits) {
+    const double left = fit_span(keys, fit.worst_time, fit.worst_value, curve, tolerance, depth + 1);
+    return std::max(left, fit_span(keys, b_time, b_value, curve, tolerance, depth + 1));
+  }
+  keys.back().right_time = a.right_time, keys.back().right_value = a.right_value;
+  keys.push_back(b);
+  return fit.worst;
+}
+
+// The keys of eq. 6's rise for one omega on tau in [0, 1] with alpha 1, fitted once and reused
+// for every occurrence with that omega: time maps linearly and values scale by alpha <= 1, so
+// the error stays within the tolerance. The fall mirrors the rise (dominance.cpp).
+class RampCache {
+ public:
+  explicit RampCache(double tolerance) : tolerance_(tolerance) {}
+  const std::vector<Key>& rise(double omega) {
+    auto [it, inserted] = rises_.try_emplace(omega);
+    if (inserted) {
+      const Occurrence unit{Seconds{0.0}, Seconds{1.0}, Seconds{1.0}, Seconds{1.0}, 1.0, omega, 1.0};
+      it->second.push_back({0.0, 0.0});
+      fit_span(it->second, 1.0, 1.0, [&](double tau) { return CurvePoint{dominance(unit, Seconds{tau})}; }, tolerance_ * kFitMargin);
+    }
+    return it->second;
+  }
+
+ private:
+  double tolerance_;
+  std::map<double, std::vector<Key>> rises_;
+};
+
+// Appends the unit ramp mapped onto [from, to] and scaled by alpha: rising, or read backwards
+// as the fall, whose shape is the rise mirrored in time.
+void append_ramp(std::vector<Key>& keys, const std::vector<Key>& unit, double from, double to, double alpha, bool falling) {
+  const double span = to - from;
+  const std::size_t n = unit.size();
+  for (std::size_t k = 1; k < n; ++k) {
+    // Forwards in time: unit keys k-1 -> k when rising, n-k -> n-k-1 when falling (their
+    // handles swap sides).
+    const Key& u0 = falling ? unit[n - k] : unit[k - 1];
+    const Key& u1 = falling ? unit[n - k - 1] : unit[k];
+    Key& a = keys.back();
+    Key b{from + (falling ? 1.0 - u1.time : u1.time) * span, alpha * u1.value};
+    set_flat_handles(a, b);
+    a.right_value = alpha * (falling ? u0.left_value : u0.right_value);
+    b.left_value = alpha * (falling ? u1.right_value : u1.left_value);
+    keys.push_back(b);
+  }
+}
+
+// Eq. 6's rise for one omega, tabulated for the fitter's many evaluations: with 1024 steps and
+// linear interpolation it stays within 3e-6 of the exact curve, far below any key tolerance,
+// and costs no pow, sin or cos.
+class RiseTables {
+ public:
+  const double* rise(double omega) {
+    auto [it, inserted] = tables_.try_emplace(omega);
+    if (inserted) {
+      const Occurrence unit{Seconds{0.0}, Seconds{1.0}, Seconds{1.0}, Seconds{1.0}, 1.0, omega, 1.0};
+      it->second.resize(kSteps + 2);
+      for (std::size_t i = 0; i <= kSteps; ++i) it->second[i] = dominance(unit, Seconds{static_cast<double>(i) / kSteps});
+      it->second[kSteps + 1] = 1.0;  // so that tau = 1 interpolates without a bound check
+    }
+    return it->second.data();
+  }
+  static double at(const double* table, double tau) {
+    const double x = std::clamp(tau, 0.0, 1.0) * kSteps;
+    const auto i = static_cast<std::size_t>(x);
+    return table[i] + (x - static_cast<double>(i)) * (table[i + 1] - table[i]);
+  }
+
+ private:
+  static constexpr std::size_t kSteps = 1024;
+  std::map<double, std::vector<double>> tables_;
+};
+
+// One occurrence of a group's channel, with what the fitter needs to evaluate it fast.
+struct GroupOccurrence {
+  std::size_t channel;
+  const Occurrence* occurrence;
+  const double* rise;  // tabulated ramps for omega1 and omega2
+  const double* fall;
+  bool priority;
+
+  double weight(double t) const {
+    const Occurrence& o = *occurrence;
+    if (t <= o.t1.count() || t >= o.t4.count()) return 0.0;
+    if (t < o.t2.count()) return o.alpha * RiseTables::at(rise, (t - o.t1.count()) / (o.t2 - o.t1).count());
+    if (t <= o.t3.count()) return o.alpha;
+    return o.alpha * RiseTables::at(fall, (o.t4.count() - t) / (o.t4 - o.t3).count());  // the mirrored rise
+  }
+};
+
+// A group's occurrences in buckets of similar length, each in time order: what overlaps a span
+// is found by scanning each bucket from its longest occurrence's reach, so a long pause or
+// emotion does not make every short span scan all the phonemes it covers.
+class GroupIndex {
+ public:
+  using Cursor = std::vector<std::size_t>;  // per bucket, the first occurrence that may overlap
+
+  GroupIndex(const Tracks& tracks, std::size_t begin, std::size_t end, const std::vector<bool>& priority, RiseTables& tables) {
+    for (std::size_t c = begin; c < end; ++c)
+      for (const auto& o : tracks.tracks[c].occurrences) {
+        const double length = (o.t4 - o.t1).count();
+        std::size_t b = 0;
+        while (b + 1 < kBuckets && length > kShortest * static_cast<double>(1u << b)) ++b;
+        buckets_[b].members.push_back({c, &o, tables.rise(o.omega1), tables.rise(o.omega2), priority[c]});
+        buckets_[b].longest = std::max(buckets_[b].longest, length);
+      }
+    for (auto& bucket : buckets_)
+      std::stable_sort(bucket.members.begin(), bucket.members.end(),
+                       [](const auto& x, const auto& y) { return x.occurrence->t1 < y.occurrence->t1; });
+  }
+
+  Cursor cursor(double from) const {
+    Cursor cursor(kBuckets);
+    for (std::size_t b = 0; b < kBuckets; ++b) {
+      const auto& m = buckets_[b].members;
+      cursor[b] = static_cast<std::size_t>(
+          std::lower_bound(m.begin(), m.end(), from - buckets_[b].longest,
+                           [](const GroupOccurrence& g, double t) { return g.occurrence->t1.count() < t; }) -
+          m.begin());
+    }
+    return cursor;
+  }
+
+  // The occurrences that overlap (a, b), for spans visited in time order, by channel.
+  void overlapping(Cursor& cursor, double a, double b, std::vector<GroupOccurrence>& out) const {
+    out.clear();
+    for (std::size_t k = 0; k < kBuckets; ++k) {
+      const auto& m = buckets_[k].members;
+      std::size_t& i = cursor[k];
+      while (i < m.size() && m[i].occurrence->t1.count() < a - buckets_[k].longest) ++i;
+      for (std::size_t j = i; j < m.size() && m[j].occurrence->t1.count() < b; ++j)
+        if (m[j].occurrence->t4.count() > a) out.push_back(m[j]);
+    }
+    std::sort(out.begin(), out.end(), [](const auto& x, const auto& y) { return x.channel < y.channel; });
+  }
+
+ private:
+  static constexpr std::size_t kBuckets = 8;
+  static constexpr double kShortest = 0.125;  // s: the first bucket; each next one twice as long
+  struct Bucket {
+    std::vector<GroupOccurrence> members;
+    double longest = 0.0;
+  };
+  Bucket buckets_[kBuckets];
+};
+
+double peak_within(const Occurrence& o, double from, double to) {
+  const Seconds a{from}, b{to};
+  if (b <= o.t1 || a >= o.t4) return 0.0;
+  if (a <= o.t3 && b >= o.t2) return o.alpha;
+  return dominance(o, b < o.t2 ? b : a);  // on the rise the latest point is highest, on the fall the earliest
 }
 
 }  // namespace
@@ -55,111 +260,139 @@ double evaluate_keys(const std::vector<Key>& keys, double time) {
   if (time <= keys.front().time) return keys.front().value;
   if (time >= keys.back().time) return keys.back().value;
   const auto it = std::upper_bound(keys.begin(), keys.end(), time, [](double t, const Key& k) { return t < k.time; });
-  return hermite(*(it - 1), *it, time);
+  return bezier(*(it - 1), *it, time);
 }
 
 KeySet fit_keys(const Tracks& tracks, double tolerance) {
   if (!(tolerance > 0.0)) throw Error("the key tolerance must be positive");
   KeySet out;
   out.check_rate = kCheckRate;
-  const SampledTracks dense = tracks.sample(kCheckRate);
-  const std::size_t frames = dense.frame_count;
-  auto at = [&](std::size_t c, std::size_t f) { return static_cast<double>(dense.at(std::min(f, frames - 1), c)); };
-  auto slope = [&](std::size_t c, std::size_t f) {  // per second, centred where possible
-    const std::size_t lo = f == 0 ? 0 : f - 1, hi = std::min(f + 1, frames - 1);
-    return hi == lo ? 0.0 : (at(c, hi) - at(c, lo)) * kCheckRate / static_cast<double>(hi - lo);
-  };
+  RampCache ramps(tolerance);
+  RiseTables tables;
+  const bool paper = tracks.model_ == Model::Paper;
 
-  for (std::size_t c = 0; c < tracks.channels.size(); ++c) {
-    const auto& occurrences = tracks.tracks[c].occurrences;
-    out.occurrence_count += occurrences.size();
-    ChannelKeys channel_keys;
-    channel_keys.channel = c;
-    if (occurrences.empty()) {
-      out.channels.push_back(std::move(channel_keys));
-      continue;
-    }
-    // Start from the curve's turning points: where it leaves or reaches zero and its local peaks
-    // and valleys. The adaptive pass below adds keys only where these are not enough.
-    std::vector<std::size_t> at_frames{0, frames - 1};
-    constexpr double kFlat = 1e-6;
-    for (std::size_t f = 1; f + 1 < frames; ++f) {
-      const double before = at(c, f) - at(c, f - 1), after = at(c, f + 1) - at(c, f);
-      const bool leaves_zero = at(c, f) <= kFlat && at(c, f + 1) > kFlat;
-      const bool reaches_zero = at(c, f) <= kFlat && at(c, f - 1) > kFlat;
-      const bool turns = (before > kFlat && after <= kFlat) || (before < -kFlat && after >= -kFlat) ||
-                         (before <= kFlat && before >= -kFlat && (after > kFlat || after < -kFlat));
-      if (leaves_zero || reaches_zero || turns) at_frames.push_back(f);
-    }
-    std::sort(at_frames.begin(), at_frames.end());
-    at_frames.erase(std::unique(at_frames.begin(), at_frames.end()), at_frames.end());
+  for (const auto& group : tracks.groups_) {
+    const GroupIndex members(tracks, group.begin, group.end, tracks.priority_, tables);
+    const bool cohen_massaro = !paper && tracks.channels[group.begin].group == "viseme";
 
-    // Insert a key where the keyed curve is furthest from the engine's, until it is close enough.
-    std::vector<Key> keys;
-    for (int round = 0; round < 64; ++round) {
-      keys.clear();
-      for (std::size_t f : at_frames) keys.push_back({static_cast<double>(f) / kCheckRate, at(c, f)});
-      for (std::size_t k = 0; k + 1 < keys.size(); ++k) {
-        set_handles(keys[k], keys[k + 1], slope(c, at_frames[k]), slope(c, at_frames[k + 1]));
-        fit_handles(keys[k], keys[k + 1], [&](std::size_t f) { return at(c, f); }, at_frames[k], at_frames[k + 1]);
+    for (std::size_t c = group.begin; c < group.end; ++c) {
+      const auto& occurrences = tracks.tracks[c].occurrences;
+      out.occurrence_count += occurrences.size();
+      ChannelKeys channel_keys;
+      channel_keys.channel = c;
+      std::vector<Key>& keys = channel_keys.keys;
+      const bool priority = tracks.priority_[c];
+
+      // The channel's windows: overlapping occurrences merged. Outside them it rests at 0 (the
+      // normalization only scales down); Cohen-Massaro never rests, so it has one window.
+      std::vector<std::pair<std::size_t, std::size_t>> windows;  // [first, last) occurrences
+      for (std::size_t i = 0; i < occurrences.size();) {
+        std::size_t j = i + 1;
+        Seconds end = occurrences[i].t4;
+        while (j < occurrences.size() && (cohen_massaro || occurrences[j].t1 < end)) end = std::max(end, occurrences[j++].t4);
+        windows.emplace_back(i, j);
+        i = j;
       }
-      std::vector<std::size_t> inserts;
-      for (std::size_t k = 0; k + 1 < at_frames.size(); ++k) {
-        double worst = 0.0;
-        std::size_t worst_frame = 0;
-        for (std::size_t f = at_frames[k] + 1; f < at_frames[k + 1]; ++f) {
-          const double error = std::abs(hermite(keys[k], keys[k + 1], static_cast<double>(f) / kCheckRate) - at(c, f));
-          if (error > worst) { worst = error; worst_frame = f; }
+      std::vector<GroupOccurrence> nearby;  // the group's occurrences overlapping the span in hand
+      // The channel's raw weight, normalized with its group (eq. 5), from `nearby`.
+      auto curve = [&](double t) -> CurvePoint {
+        if (cohen_massaro) return {tracks.cohen_massaro_share(c, Seconds{t}), tracks.dominance_centres_before(Seconds{t})};
+        double raw = 0.0, total = 0.0, kept = 0.0;
+        int winner = 0;
+        for (std::size_t i = 0; i < nearby.size();) {  // by channel: the strongest of each
+          double strongest = 0.0;
+          const std::size_t channel = nearby[i].channel, first = i;
+          const bool keeps = nearby[i].priority;
+          for (; i < nearby.size() && nearby[i].channel == channel; ++i) {
+            const double w = nearby[i].weight(t);
+            if (w > strongest) {
+              strongest = w;
+              if (channel == c) winner = static_cast<int>(i - first);
+            }
+          }
+          total += strongest;
+          if (keeps) kept += strongest;
+          if (channel == c) raw = strongest;
         }
-        if (worst > tolerance) inserts.push_back(worst_frame);
-      }
-      if (inserts.empty()) break;
-      at_frames.insert(at_frames.end(), inserts.begin(), inserts.end());
-      std::sort(at_frames.begin(), at_frames.end());
-    }
-    // Then drop every key the curve can do without: merge its two segments and refit.
-    auto segment_error = [&](const Key& a, const Key& b, std::size_t fa, std::size_t fb) {
-      double worst = 0.0;
-      for (std::size_t f = fa + 1; f < fb; ++f)
-        worst = std::max(worst, std::abs(hermite(a, b, static_cast<double>(f) / kCheckRate) - at(c, f)));
-      return worst;
-    };
-    for (std::size_t k = 1; k + 1 < keys.size();) {
-      Key a = keys[k - 1], b = keys[k + 1];
-      set_handles(a, b, slope(c, at_frames[k - 1]), slope(c, at_frames[k + 1]));
-      fit_handles(a, b, [&](std::size_t f) { return at(c, f); }, at_frames[k - 1], at_frames[k + 1]);
-      if (segment_error(a, b, at_frames[k - 1], at_frames[k + 1]) <= tolerance) {
-        // Keep the neighbours' other handles; take the refitted inner ones.
-        keys[k - 1].right_time = a.right_time, keys[k - 1].right_value = a.right_value;
-        keys[k + 1].left_time = b.left_time, keys[k + 1].left_value = b.left_value;
-        keys.erase(keys.begin() + static_cast<std::ptrdiff_t>(k));
-        at_frames.erase(at_frames.begin() + static_cast<std::ptrdiff_t>(k));
-      } else {
-        ++k;
-      }
-    }
-    for (std::size_t k = 0; k + 1 < keys.size(); ++k)
-      out.max_error = std::max(out.max_error, segment_error(keys[k], keys[k + 1], at_frames[k], at_frames[k + 1]));
+        if (!group.normalized || total <= 1.0) return {raw, winner * 3};
+        if (kept >= 1.0) return {priority ? raw / kept : 0.0, winner * 3 + 2};
+        return {priority ? raw : raw * (1.0 - kept) / (total - kept), winner * 3 + 1};
+      };
 
-    // Keys inside a run of zeros add nothing an animator wants to see, nor do the zeros before
-    // the channel first moves and after it last rests.
-    std::vector<Key> kept;
-    for (std::size_t k = 0; k < keys.size(); ++k) {
-      const bool zero = keys[k].value == 0.0;
-      const bool next_zero = k + 1 < keys.size() && keys[k + 1].value == 0.0;
-      const bool previous_zero = k > 0 && keys[k - 1].value == 0.0;
-      const bool flat_zero = zero && previous_zero && next_zero;
-      const bool leading = zero && next_zero && k == 0;
-      const bool trailing = zero && previous_zero && k + 1 == keys.size();
-      if (!flat_zero && !leading && !trailing) kept.push_back(keys[k]);
-    }
-    for (std::size_t k = 0; k + 1 < kept.size(); ++k)
-      if (kept[k].value == 0.0 && kept[k + 1].value == 0.0) {  // a flat stretch: flat handles
-        set_handles(kept[k], kept[k + 1], 0.0, 0.0);
+      std::vector<double> knots;
+      for (const auto& [first, last] : windows) {
+        knots.clear();
+        for (std::size_t i = first; i < last; ++i) {
+          const auto& o = occurrences[i];
+          knots.insert(knots.end(), {o.t1.count(), o.t2.count(), o.t3.count(), o.t4.count()});
+        }
+        if (cohen_massaro) knots.insert(knots.end(), {0.0, tracks.duration.count()});
+        std::sort(knots.begin(), knots.end());
+        knots.erase(std::unique(knots.begin(), knots.end()), knots.end());
+
+        const double start_value = cohen_massaro ? curve(knots.front()).value : 0.0;
+        if (keys.empty() || keys.back().time < knots.front()) {
+          Key rest{knots.front(), start_value};
+          if (!keys.empty()) set_flat_handles(keys.back(), rest);  // resting at 0 since the last window
+          keys.push_back(rest);
+        }
+        const std::size_t window_keys = keys.size() - 1;
+
+        // Between the knots of its own occurrences a span is either a plain piece of one of them,
+        // whose keys come from the ramp cache, or bent by an overlap or by eq. 5 and fitted.
+        GroupIndex::Cursor cursor = members.cursor(knots.front());
+        for (std::size_t k = 0; k + 1 < knots.size(); ++k) {
+          const double a = knots[k], b = knots[k + 1];
+          const Occurrence* own = nullptr;
+          bool plain = false;
+          if (!cohen_massaro) {
+            members.overlapping(cursor, a, b, nearby);
+            int own_count = 0;
+            for (const auto& m : nearby)
+              if (m.channel == c) own = m.occurrence, ++own_count;
+            plain = own_count == 1;
+            if (plain && group.normalized) {
+              double bound = 0.0;  // what the group can reach on [a, b], at most
+              for (const auto& m : nearby)
+                if (!priority || m.priority) bound += peak_within(*m.occurrence, a, b);
+              plain = bound <= 1.0;
+            }
+          }
+          if (plain && own->t1.count() == a && own->t2.count() == b) {
+            append_ramp(keys, ramps.rise(own->omega1), a, b, own->alpha, false);
+          } else if (plain && own->t3.count() == a && own->t4.count() == b) {
+            append_ramp(keys, ramps.rise(own->omega2), a, b, own->alpha, true);
+          } else if (plain && own->t2.count() <= a && b <= own->t3.count()) {
+            Key hold{b, own->alpha};
+            set_flat_handles(keys.back(), hold);
+            keys.push_back(hold);
+          } else {
+            out.max_error = std::max(out.max_error, fit_span(keys, b, curve(b).value, curve, tolerance * kFitMargin));
+          }
+        }
+
+        // Then drop every key the curve can do without: one segment over both of its own,
+        // refitted, that stays within the tolerance.
+        cursor = members.cursor(knots.front());
+        std::size_t anchor = window_keys;
+        for (std::size_t k = window_keys + 1; k < keys.size(); ++k) {
+          if (k + 1 < keys.size()) {
+            Key a = keys[anchor], b = keys[k + 1];
+            if (!cohen_massaro) members.overlapping(cursor, a.time, b.time, nearby);
+            if (const SegmentFit merged = fit_segment(a, b, curve); merged.worst <= tolerance * kFitMargin) {
+              out.max_error = std::max(out.max_error, merged.worst);
+              keys[anchor].right_value = a.right_value, keys[anchor].right_time = a.right_time;
+              keys[k + 1].left_value = b.left_value, keys[k + 1].left_time = b.left_time;
+              continue;
+            }
+          }
+          keys[++anchor] = keys[k];
+        }
+        keys.resize(anchor + 1);
       }
-    out.key_count += kept.size();
-    channel_keys.keys = std::move(kept);
-    out.channels.push_back(std::move(channel_keys));
+      out.key_count += keys.size();
+      out.channels.push_back(std::move(channel_keys));
+    }
   }
   return out;
 }

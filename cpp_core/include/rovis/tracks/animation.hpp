@@ -12,6 +12,8 @@
 
 namespace rovis {
 
+struct KeySet;
+
 struct TimedPhoneme {
   std::uint32_t phoneme = 0;  // index into the utterance's phonemes
   Seconds start{0.0}, end{0.0};
@@ -57,6 +59,7 @@ class Tracks {
 
  private:
   friend Tracks animate(const Utterance& u, const AnimationSettings& settings);
+  friend KeySet fit_keys(const Tracks& tracks, double tolerance);  // reads the groups and reaches
   void index_occurrences();            // sorts and records each channel's longest occurrence
   std::vector<Seconds> longest_;       // per channel, the longest t4 - t1
   struct GroupRange {
@@ -74,6 +77,9 @@ class Tracks {
   Model model_ = Model::Paper;
   std::vector<Dominance> dominances_;  // sorted by centre
   void cohen_massaro_visemes(Seconds t, float* weights) const;
+  double cohen_massaro_share(std::size_t channel, Seconds t) const;  // one viseme's weight
+  // How many Cohen-Massaro peaks lie before `t`: the curves have a corner at each.
+  int dominance_centres_before(Seconds t) const;
   void normalize_groups(float* weights) const;
 };
 
