@@ -173,20 +173,25 @@ class RiseTables {
   std::map<double, std::vector<double>> tables_;
 };
 
-// One occurrence of a group's channel, with what the fitter needs to evaluate it fast.
+// One occurrence of a group's channel, laid out for the fitter's many evaluations.
 struct GroupOccurrence {
+  GroupOccurrence(std::size_t c, const Occurrence& o, const double* rise_table, const double* fall_table, bool keeps)
+      : channel(c), occurrence(&o), t1(o.t1.count()), t2(o.t2.count()), t3(o.t3.count()), t4(o.t4.count()),
+        alpha(o.alpha), rise_rate(o.t2 > o.t1 ? 1.0 / (t2 - t1) : 0.0), fall_rate(o.t4 > o.t3 ? 1.0 / (t4 - t3) : 0.0),
+        rise(rise_table), fall(fall_table), priority(keeps) {}
+
   std::size_t channel;
   const Occurrence* occurrence;
+  double t1, t2, t3, t4, alpha, rise_rate, fall_rate;
   const double* rise;  // tabulated ramps for omega1 and omega2
   const double* fall;
   bool priority;
 
   double weight(double t) const {
-    const Occurrence& o = *occurrence;
-    if (t <= o.t1.count() || t >= o.t4.count()) return 0.0;
-    if (t < o.t2.count()) return o.alpha * RiseTables::at(rise, (t - o.t1.count()) / (o.t2 - o.t1).count());
-    if (t <= o.t3.count()) return o.alpha;
-    return o.alpha * RiseTables::at(fall, (o.t4.count() - t) / (o.t4 - o.t3).count());  // the mirrored rise
+    if (t <= t1 || t >= t4) return 0.0;
+    if (t < t2) return alpha * RiseTables::at(rise, (t - t1) * rise_rate);
+    if (t <= t3) return alpha;
+    return alpha * RiseTables::at(fall, (t4 - t) * fall_rate);  // the mirrored rise
   }
 };
 
@@ -203,12 +208,12 @@ class GroupIndex {
         const double length = (o.t4 - o.t1).count();
         std::size_t b = 0;
         while (b + 1 < kBuckets && length > kShortest * static_cast<double>(1u << b)) ++b;
-        buckets_[b].members.push_back({c, &o, tables.rise(o.omega1), tables.rise(o.omega2), priority[c]});
+        buckets_[b].members.emplace_back(c, o, tables.rise(o.omega1), tables.rise(o.omega2), priority[c]);
         buckets_[b].longest = std::max(buckets_[b].longest, length);
       }
     for (auto& bucket : buckets_)
       std::stable_sort(bucket.members.begin(), bucket.members.end(),
-                       [](const auto& x, const auto& y) { return x.occurrence->t1 < y.occurrence->t1; });
+                       [](const auto& x, const auto& y) { return x.t1 < y.t1; });
   }
 
   Cursor cursor(double from) const {
@@ -217,7 +222,7 @@ class GroupIndex {
       const auto& m = buckets_[b].members;
       cursor[b] = static_cast<std::size_t>(
           std::lower_bound(m.begin(), m.end(), from - buckets_[b].longest,
-                           [](const GroupOccurrence& g, double t) { return g.occurrence->t1.count() < t; }) -
+                           [](const GroupOccurrence& g, double t) { return g.t1 < t; }) -
           m.begin());
     }
     return cursor;
@@ -229,9 +234,9 @@ class GroupIndex {
     for (std::size_t k = 0; k < kBuckets; ++k) {
       const auto& m = buckets_[k].members;
       std::size_t& i = cursor[k];
-      while (i < m.size() && m[i].occurrence->t1.count() < a - buckets_[k].longest) ++i;
-      for (std::size_t j = i; j < m.size() && m[j].occurrence->t1.count() < b; ++j)
-        if (m[j].occurrence->t4.count() > a) out.push_back(m[j]);
+      while (i < m.size() && m[i].t1 < a - buckets_[k].longest) ++i;
+      for (std::size_t j = i; j < m.size() && m[j].t1 < b; ++j)
+        if (m[j].t4 > a) out.push_back(m[j]);
     }
     std::sort(out.begin(), out.end(), [](const auto& x, const auto& y) { return x.channel < y.channel; });
   }
@@ -372,18 +377,24 @@ KeySet fit_keys(const Tracks& tracks, double tolerance) {
         }
 
         // Then drop every key the curve can do without: one segment over both of its own,
-        // refitted, that stays within the tolerance.
+        // refitted, that stays within the tolerance. Most tries fail; a try is first made
+        // against the keyed curve (cheap, within 0.8 T of the true one) and only one that passes
+        // there is checked against the true curve.
         cursor = members.cursor(knots.front());
         std::size_t anchor = window_keys;
         for (std::size_t k = window_keys + 1; k < keys.size(); ++k) {
           if (k + 1 < keys.size()) {
-            Key a = keys[anchor], b = keys[k + 1];
-            if (!cohen_massaro) members.overlapping(cursor, a.time, b.time, nearby);
-            if (const SegmentFit merged = fit_segment(a, b, curve); merged.worst <= tolerance * kFitMargin) {
-              out.max_error = std::max(out.max_error, merged.worst);
-              keys[anchor].right_value = a.right_value, keys[anchor].right_time = a.right_time;
-              keys[k + 1].left_value = b.left_value, keys[k + 1].left_time = b.left_time;
-              continue;
+            const Key &before = keys[anchor], &dropped = keys[k], &after = keys[k + 1];
+            auto keyed = [&](double t) { return CurvePoint{t < dropped.time ? bezier(before, dropped, t) : bezier(dropped, after, t)}; };
+            Key a = before, b = after;
+            if (fit_segment(a, b, keyed).worst <= tolerance * kFitMargin) {
+              if (!cohen_massaro) members.overlapping(cursor, a.time, b.time, nearby);
+              if (const SegmentFit merged = fit_segment(a, b, curve); merged.worst <= tolerance * kFitMargin) {
+                out.max_error = std::max(out.max_error, merged.worst);
+                keys[anchor].right_value = a.right_value, keys[anchor].right_time = a.right_time;
+                keys[k + 1].left_value = b.left_value, keys[k + 1].left_time = b.left_time;
+                continue;
+              }
             }
           }
           keys[++anchor] = keys[k];
