@@ -76,6 +76,24 @@ void declare_tracks(py::module_& m) {
         for (const auto& w : t.words) out.emplace_back(w.word, w.start.count(), w.end.count());
         return out;
       }, "(word index, start, end) for each spoken word")
+      .def_property_readonly("timeline", [](const Tracks& t) {
+        auto span = [](const Span& s) { return py::make_tuple(s.begin, s.end); };
+        py::list words, syllables;
+        for (const auto& w : t.words) {
+          py::dict d;
+          d["text"] = w.text, d["start"] = w.start.count(), d["end"] = w.end.count(), d["span"] = span(w.span);
+          words.append(d);
+        }
+        for (const auto& s : t.syllables) {
+          py::dict d;
+          d["text"] = s.text, d["word"] = s.word, d["start"] = s.start.count(), d["end"] = s.end.count(), d["span"] = span(s.span);
+          syllables.append(d);
+        }
+        py::dict out;
+        out["words"] = words, out["syllables"] = syllables;
+        return out;
+      }, "{'words': [...], 'syllables': [...]}: each with text, start, end (s) and span (characters of "
+         "the text), syllables also with their word's index; for captions and subtitles")
       .def_property_readonly("diagnostics", [](const Tracks& t) { return t.diagnostics; })
       .def_property_readonly("phonemes", [](const Tracks& t) {
         std::vector<std::tuple<std::uint32_t, double, double>> out;

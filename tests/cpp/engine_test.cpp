@@ -149,6 +149,28 @@ TEST(Tracks, TimelineFollowsTheWords) {
   EXPECT_LE(t.words[0].end, t.words[1].start + Seconds{1e-9});
   EXPECT_GT(t.duration, t.words[1].end);
   EXPECT_THROW(t.sample(0.0), Error);
+  // Captions: the words as spoken, with the characters they came from.
+  EXPECT_EQ(t.words[0].text, "bună");
+  EXPECT_EQ(t.words[1].span, (Span{5, 9}));
+}
+
+TEST(Tracks, TimelineSyllablesTileTheirWords) {
+  const Tracks t = animate(phonemize("Bună ziua, mamă!"));
+  std::vector<std::string> texts;
+  for (const auto& s : t.syllables) texts.push_back(s.text);
+  // zi-ua: a hiatus splits it (DOOM).
+  EXPECT_EQ(texts, (std::vector<std::string>{"bu", "nă", "zi", "ua", "ma", "mă"}));
+  for (const auto& w : t.words) {
+    Seconds covered{0.0};
+    for (const auto& s : t.syllables)
+      if (s.word == w.word) {
+        EXPECT_GE(s.start, w.start);
+        EXPECT_LE(s.end, w.end);
+        covered += s.end - s.start;
+      }
+    EXPECT_GT(covered.count(), 0.0) << w.text;
+  }
+  for (std::size_t i = 1; i < t.syllables.size(); ++i) EXPECT_LE(t.syllables[i - 1].start, t.syllables[i].start);
 }
 
 }  // namespace

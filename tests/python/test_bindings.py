@@ -106,6 +106,12 @@ def test_animate_returns_tracks_with_a_zero_copy_sample_matrix():
     visemes = [i for i, g in enumerate(tracks.groups) if g == "viseme"]
     assert (weights[:, visemes].sum(axis=1) <= 1.0 + 1e-5).all()
     assert [w for w, _, _ in tracks.words] == [0, 1]
+    # Captions need what is said and where it is written: "<vesel> " is 8 characters before "Bună".
+    timeline, text = tracks.timeline, "<vesel> Bună ziua! <vesel>"
+    assert [(w["text"], text[slice(*w["span"])]) for w in timeline["words"]] == [("bună", "Bună"), ("ziua", "ziua")]
+    assert [s["text"] for s in timeline["syllables"]] == ["bu", "nă", "zi", "ua"]
+    assert [s["word"] for s in timeline["syllables"]] == [0, 0, 1, 1]
+    assert all(w["start"] < w["end"] for w in timeline["words"] + timeline["syllables"])
 
 
 def test_animate_settings_and_their_errors():

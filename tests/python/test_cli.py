@@ -51,6 +51,7 @@ def test_tracks_json_follows_the_documented_schema():
     assert "emotion.trist" in names and "eyes.blink" in names
     assert [w["text"] for w in doc["timeline"]["words"]] == ["bună", "ziua"]
     assert doc["timeline"]["words"][0]["span"] == [0, 4]
+    assert [(s["text"], s["word"]) for s in doc["timeline"]["syllables"]] == [("bu", 0), ("nă", 0), ("zi", 1), ("ua", 1)]
     assert doc["timeline"]["phonemes"][-1] == {**doc["timeline"]["phonemes"][-1], "ipa": "_", "word": None}
     for k in range(frames):  # equation 5 at every frame
         assert sum(c["samples"][k] for c in doc["channels"] if c["group"] == "viseme") <= 1.0 + 1e-5

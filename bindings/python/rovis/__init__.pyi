@@ -1,4 +1,4 @@
-from typing import Sequence
+from typing import Any, Sequence
 
 import numpy as np
 import numpy.typing as npt
@@ -149,6 +149,8 @@ class Tracks:
     def duration(self) -> float: ...
     @property
     def words(self) -> list[tuple[int, float, float]]: ...
+    @property
+    def timeline(self) -> dict[str, list[dict[str, Any]]]: ...
     @property
     def phonemes(self) -> list[tuple[int, float, float]]: ...
     @property

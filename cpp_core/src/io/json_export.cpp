@@ -82,8 +82,10 @@ nlohmann::ordered_json timeline_json(const Tracks& t, const Utterance& u) {
   using nlohmann::ordered_json;
   ordered_json words = ordered_json::array();
   for (const auto& w : t.words)
-    words.push_back({{"text", to_utf8(u.script.word(u.script.tokens[u.words[w.word].token]))},
-                     {"start", w.start.count()}, {"end", w.end.count()}, {"span", span(u.words[w.word].source)}});
+    words.push_back({{"text", w.text}, {"start", w.start.count()}, {"end", w.end.count()}, {"span", span(w.span)}});
+  ordered_json syllables = ordered_json::array();
+  for (const auto& s : t.syllables)
+    syllables.push_back({{"text", s.text}, {"start", s.start.count()}, {"end", s.end.count()}, {"word", s.word}, {"span", span(s.span)}});
   ordered_json phonemes = ordered_json::array();
   for (const auto& p : t.phonemes) {
     const Phoneme& ph = u.phonemes[p.phoneme];
@@ -92,7 +94,7 @@ nlohmann::ordered_json timeline_json(const Tracks& t, const Utterance& u) {
     else j["word"] = ph.word;
     phonemes.push_back(std::move(j));
   }
-  return {{"words", std::move(words)}, {"phonemes", std::move(phonemes)}};
+  return {{"words", std::move(words)}, {"syllables", std::move(syllables)}, {"phonemes", std::move(phonemes)}};
 }
 
 }  // namespace

@@ -81,7 +81,20 @@ Tracks animate(const Utterance& u, const AnimationSettings& settings) {
   for (std::uint32_t w = 0; w < u.words.size(); ++w) {
     const Word& word = u.words[w];
     if (word.phonemes_begin == word.phonemes_end) continue;
-    t.words.push_back({w, t.phonemes[word.phonemes_begin].start, t.phonemes[word.phonemes_end - 1].end});
+    t.words.push_back({w, t.phonemes[word.phonemes_begin].start, t.phonemes[word.phonemes_end - 1].end,
+                       to_utf8(u.script.word(u.script.tokens[word.token])), word.source});
+  }
+  // A syllable lasts from its first phoneme's start to its last one's end; pauses belong to none.
+  for (const TimedPhoneme& p : t.phonemes) {
+    const Phoneme& ph = u.phonemes[p.phoneme];
+    if (ph.phoneme_class == PhonemeClass::Pause) continue;
+    if (t.syllables.empty() || t.syllables.back().syllable != ph.syllable) {
+      t.syllables.push_back({ph.syllable, ph.word, p.start, p.end, to_utf8(u.syllable_letters(u.syllables[ph.syllable])), ph.source});
+      continue;
+    }
+    TimedSyllable& s = t.syllables.back();
+    s.end = std::max(s.end, p.end);
+    s.span.begin = std::min(s.span.begin, ph.source.begin), s.span.end = std::max(s.span.end, ph.source.end);
   }
   return t;
 }

@@ -19,9 +19,21 @@ struct TimedPhoneme {
   Seconds start{0.0}, end{0.0};
 };
 
+// Words and syllables carry what is said and where it was written (a span of code points, which
+// is a Python str slice), so that captions and subtitles need nothing but the tracks.
 struct TimedWord {
   std::uint32_t word = 0;     // index into the utterance's words
   Seconds start{0.0}, end{0.0};
+  std::string text;           // as spoken: lower case, a number spelled out (UTF-8)
+  Span span;                  // characters of the source text
+};
+
+struct TimedSyllable {
+  std::uint32_t syllable = 0;  // index into the utterance's syllables
+  std::uint32_t word = 0;      // index into the utterance's words
+  Seconds start{0.0}, end{0.0};
+  std::string text;            // its letters (UTF-8, lower case)
+  Span span;                   // characters of the source text its phonemes came from
 };
 
 // Which coarticulation model makes the viseme weights.
@@ -46,6 +58,7 @@ class Tracks {
   Seconds duration{0.0};
   std::vector<TimedPhoneme> phonemes;   // pauses included
   std::vector<TimedWord> words;
+  std::vector<TimedSyllable> syllables;
   std::vector<Diagnostic> diagnostics;  // from the text (skipped symbols...) and the engine
 
   // Weights of every channel at `t`; the visemes, and the emotions, each sum to <= 1 (eq. 5).
