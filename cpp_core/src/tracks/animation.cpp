@@ -110,7 +110,9 @@ void Tracks::index_occurrences() {
   longest_.assign(tracks.size(), Seconds{0.0});
   for (std::size_t c = 0; c < tracks.size(); ++c) {
     auto& occurrences = tracks[c].occurrences;
-    std::stable_sort(occurrences.begin(), occurrences.end(), [](const Occurrence& a, const Occurrence& b) { return a.t1 < b.t1; });
+    const auto by_start = [](const Occurrence& a, const Occurrence& b) { return a.t1 < b.t1; };
+    // Speech comes in time order, so the sort is nearly always a no-op: check first.
+    if (!std::is_sorted(occurrences.begin(), occurrences.end(), by_start)) std::stable_sort(occurrences.begin(), occurrences.end(), by_start);
     for (const auto& o : occurrences) longest_[c] = std::max(longest_[c], o.t4 - o.t1);
   }
   groups_.clear();
