@@ -1,10 +1,14 @@
 #include <pybind11/numpy.h>
+#include <pybind11/stl.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "declare.hpp"
 #include "rovis/deform/blendshape.hpp"
+#include "rovis/deform/head.hpp"
 
 namespace py = pybind11;
 
@@ -24,6 +28,33 @@ void require_shape(const FloatArray& a, const char* name, std::initializer_list<
     ++axis;
   }
   if (!ok) throw py::value_error(std::string(name) + " must have shape (" + wanted + ")");
+}
+
+py::array_t<float> points(const std::vector<glm::vec3>& p) {
+  py::array_t<float> out({static_cast<py::ssize_t>(p.size()), py::ssize_t{3}});
+  std::copy_n(reinterpret_cast<const float*>(p.data()), p.size() * 3, out.mutable_data());
+  return out;
+}
+py::array_t<std::int32_t> indices(const std::vector<std::uint32_t>& v) {
+  py::array_t<std::int32_t> out(static_cast<py::ssize_t>(v.size()));
+  std::transform(v.begin(), v.end(), out.mutable_data(), [](std::uint32_t i) { return static_cast<std::int32_t>(i); });
+  return out;
+}
+
+py::dict part_to_python(const MeshPart& part) {
+  py::dict d;
+  d["name"] = part.name;
+  d["positions"] = points(part.positions);
+  d["face_sizes"] = indices(part.face_sizes);
+  d["face_vertices"] = indices(part.face_vertices);
+  d["face_materials"] = indices(part.face_materials);
+  d["materials"] = part.materials;
+  py::dict groups, keys;
+  for (const auto& g : part.groups) groups[py::str(g.name)] = indices(g.vertices);
+  for (const auto& k : part.keys) keys[py::str(k.name)] = points(k.positions);
+  d["groups"] = groups;
+  d["keys"] = keys;
+  return d;
 }
 }  // namespace
 
@@ -52,6 +83,23 @@ void declare_deform(py::module_& m) {
       },
       py::arg("basis"), py::arg("targets"), py::arg("weights"),
       "Eq. 4: basis + sum_k weights[k] * (targets[k] - basis). basis (n, 3), targets (k, n, 3), weights (k,).");
+
+  m.def(
+      "build_head",
+      [](int level) {
+        std::vector<MeshPart> parts;
+        {
+          py::gil_scoped_release release;
+          parts = build_head(HeadSettings{level});
+        }
+        py::list out;
+        for (const auto& part : parts) out.append(part_to_python(part));
+        return out;
+      },
+      py::arg("level") = 1,
+      "The bundled head's parts (head, teeth, tongue, eyes), each a dict: name; positions (n, 3) float32 "
+      "in metres (Z up, facing -Y); face_sizes, face_vertices, face_materials int32; materials; groups "
+      "{name: vertex indices}; keys {channel: (n, 3) positions}. level 0 coarse, 1 default, 2 fine.");
 }
 
 }  // namespace rovis::bindings

@@ -1,0 +1,1 @@
+"""Thin Blender adapters: they turn the bpy-free logic's results into Blender data."""

@@ -1,0 +1,116 @@
+"""Builds the bundled head in Blender from the core's parts, and applies its views."""
+import bpy
+import numpy as np
+
+from .. import native
+from ..logic import head as logic
+
+
+def _material(slot):
+    name = logic.material_name(slot)
+    material = bpy.data.materials.get(name)
+    if material is not None:
+        return material
+    look = logic.LOOKS[slot]
+    material = bpy.data.materials.new(name)
+    material.diffuse_color = (*look.color, 1.0)  # Workbench's material colour
+    material.roughness = look.roughness
+    material.use_nodes = True
+    bsdf = material.node_tree.nodes.get("Principled BSDF")
+    if bsdf is not None:
+        bsdf.inputs["Base Color"].default_value = (*look.color, 1.0)
+        bsdf.inputs["Roughness"].default_value = look.roughness
+    return material
+
+
+def _mesh_object(part, name, collection):
+    mesh = bpy.data.meshes.new(name)
+    positions = np.ascontiguousarray(part["positions"], dtype=np.float32)
+    sizes = np.asarray(part["face_sizes"], dtype=np.int32)
+    corners = np.asarray(part["face_vertices"], dtype=np.int32)
+    mesh.vertices.add(len(positions))
+    mesh.vertices.foreach_set("co", positions.ravel())
+    mesh.loops.add(len(corners))
+    mesh.loops.foreach_set("vertex_index", corners)
+    mesh.polygons.add(len(sizes))
+    starts = np.zeros(len(sizes), dtype=np.int32)
+    np.cumsum(sizes[:-1], out=starts[1:])
+    mesh.polygons.foreach_set("loop_start", starts)
+    total = bpy.types.MeshPolygon.bl_rna.properties.get("loop_total")
+    if total is not None and not total.is_readonly:  # 3.x; later it follows from loop_start
+        mesh.polygons.foreach_set("loop_total", sizes)
+    mesh.polygons.foreach_set("material_index", np.asarray(part["face_materials"], dtype=np.int32))
+    mesh.update(calc_edges=True)
+    if hasattr(mesh, "shade_smooth"):
+        mesh.shade_smooth()
+    else:
+        mesh.polygons.foreach_set("use_smooth", np.ones(len(sizes), dtype=bool))
+    for slot in part["materials"]:
+        mesh.materials.append(_material(slot))
+    obj = bpy.data.objects.new(name, mesh)
+    collection.objects.link(obj)
+    for group, vertices in part["groups"].items():
+        obj.vertex_groups.new(name=group).add([int(v) for v in vertices], 1.0, "REPLACE")
+    obj.vertex_groups.new(name=logic.CUTAWAY_GROUP).add(
+        [int(v) for v in logic.cutaway_vertices(positions, part["name"])], 1.0, "REPLACE")
+    if part["keys"]:
+        obj.shape_key_add(name="Basis", from_mix=False)
+        for key, coords in part["keys"].items():
+            block = obj.shape_key_add(name=key, from_mix=False)
+            block.data.foreach_set("co", np.ascontiguousarray(coords, dtype=np.float32).ravel())
+    modifier = obj.modifiers.new(logic.CUTAWAY_MODIFIER, "MASK")
+    modifier.vertex_group = logic.CUTAWAY_GROUP
+    modifier.show_viewport = modifier.show_render = False
+    return obj
+
+
+def add_head(name=logic.HEAD_NAME, level=1, collection=None):
+    """Creates the head and its parts (children), and returns the head object."""
+    core = native.require_core()
+    parts = core.build_head(level)
+    collection = collection or bpy.context.collection
+    objects = [_mesh_object(part, logic.part_object_name(name, part["name"]), collection) for part in parts]
+    head = objects[0]
+    for child, part in zip(objects[1:], parts[1:]):
+        child.parent = head
+        if part["name"] == logic.SECTION_PART:
+            child.hide_viewport = child.hide_render = True
+    head["rovis_head"] = 1  # marks the bundled head for the views and the add-on
+    return head
+
+
+def head_parts(head):
+    return [head, *[child for child in head.children if child.type == "MESH"]]
+
+
+def set_transparency(head, transparency):
+    """See-through skin, lips, teeth, gums and cavity (tongue and eyes stay opaque), in
+    Workbench (material colour alpha) and EEVEE (the BSDF's alpha, blended)."""
+    opacity = logic.opacity_for(transparency)
+    for obj in head_parts(head):
+        for material in obj.data.materials:
+            if material is None or material.name.removeprefix("RoVis ") not in logic.SEE_THROUGH:
+                continue
+            material.diffuse_color[3] = opacity
+            if hasattr(material, "surface_render_method"):  # EEVEE Next (4.2 on)
+                material.surface_render_method = "BLENDED" if opacity < 1.0 else "DITHERED"
+            elif hasattr(material, "blend_method"):  # EEVEE Legacy (3.x, 4.0, 4.1)
+                material.blend_method = "BLEND" if opacity < 1.0 else "OPAQUE"
+                material.show_transparent_back = False
+            material.use_backface_culling = False
+            bsdf = material.node_tree.nodes.get("Principled BSDF") if material.node_tree else None
+            if bsdf is not None:
+                bsdf.inputs["Alpha"].default_value = opacity
+    head["rovis_transparency"] = float(transparency)
+
+
+def set_cutaway(head, enabled):
+    """Hides the character's left half (x > 0) of every part but the tongue: a mid-sagittal view."""
+    for obj in head_parts(head):
+        if obj.name.endswith("." + logic.SECTION_PART):
+            obj.hide_viewport = obj.hide_render = not enabled
+            continue
+        modifier = obj.modifiers.get(logic.CUTAWAY_MODIFIER)
+        if modifier is not None:
+            modifier.show_viewport = modifier.show_render = bool(enabled)
+    head["rovis_cutaway"] = bool(enabled)

@@ -1,0 +1,66 @@
+#pragma once
+// The bundled head's anatomy: where its parts are (from the shape of the skull), and what each
+// vertex is, so that the deformation fields of articulation.cpp know what to move.
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "rovis/deform/mesh.hpp"
+
+namespace rovis::head {
+
+// Landmark places in metres, in the head's frame: origin between the ears, Z up, the face
+// looking along -Y, the character's left at +X.
+struct Anatomy {
+  glm::vec3 mouth{0.0f};           // midpoint of the lips' contact line
+  float mouth_half_width = 0.023f; // contact line, centre to corner
+  glm::vec3 hinge{0.0f};           // the jaw hinge; the jaw turns about the X axis through it
+  float incisor_edge = 0.0f;       // z of the upper incisors' edge
+  float incisor_front = 0.0f;      // y of their labial face
+  float incisor_back = 0.0f;       // y of their lingual face, 4 mm above the edge
+  glm::vec3 eye[2]{};              // eyeball centres, right (-X) then left (+X)
+  float eye_radius = 0.0118f;
+
+  // The roof of the mouth in the midline: z at depth y (incisors, ridge, hard palate, velum).
+  float roof_z(float y) const;
+  // A point on the roof's path for the tongue tip: 1 the back of the upper incisors, 0.7 the
+  // alveolar ridge, 0.55 behind it, 0.3 the front of the hard palate, 0 its middle.
+  glm::vec3 tip_contact(float place) const;
+  float velum_y() const { return incisor_back + 0.052f; }
+  float alveolar_ridge_y() const { return incisor_back + 0.0065f; }
+};
+
+enum class Region : std::uint8_t {
+  Skin, Lip, Cavity, Palate, Ear, UpperLid, LowerLid,  // the head part
+  UpperTeeth, LowerTeeth,                               // the teeth part
+  Tongue, Eye,
+};
+
+// What a vertex is, in the coordinates its region's fields use.
+struct VertexRole {
+  Region region = Region::Skin;
+  float lip = 0.0f;     // Lip: 0 the vermilion border, 1 the contact line, 2 inside
+  float phi = 0.0f;     // Lip, Cavity: angle about the mouth, 0 the left corner, pi/2 the top
+  float depth = 0.0f;   // Cavity: metres behind the contact line
+  int side = 0;         // UpperLid, LowerLid, Eye: 0 right eye, 1 left eye
+  float beta = 0.0f;    // lids: elevation about the eye's X axis (0 straight ahead, up > 0)
+  float beta_rest_margin = 0.0f, beta_closed = 0.0f, beta_edge = 0.0f;  // lids: the margin, where it closes, the fixed edge
+  float along = 0.0f;   // Tongue: 0 the root, 1 the tip
+  float top = 0.0f;     // Tongue: 1 on the upper surface, 0 underneath
+};
+
+struct BuiltPart {
+  MeshPart mesh;
+  std::vector<VertexRole> roles;      // one per vertex
+  std::vector<std::uint32_t> midline; // head: the mid-sagittal profile, in order around it
+};
+
+Anatomy make_anatomy();
+std::vector<BuiltPart> build_geometry(const Anatomy& anatomy, int level);
+// Adds every channel's shape key to the parts that it moves.
+void add_shape_keys(std::vector<BuiltPart>& parts, const Anatomy& anatomy);
+// The cut-away's section: one face over the head's mid-sagittal profile, with the head's keys.
+MeshPart section_cap(const BuiltPart& head);
+
+}  // namespace rovis::head

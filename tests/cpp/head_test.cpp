@@ -1,0 +1,266 @@
+// The bundled head: its parts, keys and landmarks, and the geometry of every key at full weight
+// (docs/head.md). Units are metres in the head's frame: Z up, the face looking along -Y.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
+#include <string>
+
+#include <glm/geometric.hpp>
+
+#include "rovis/deform/head.hpp"
+#include "rovis/phonology/phonemize.hpp"
+#include "rovis/tracks/animation.hpp"
+
+namespace rovis {
+namespace {
+
+const std::vector<MeshPart>& head() {
+  static const std::vector<MeshPart> parts = build_head();
+  return parts;
+}
+const MeshPart& part(const std::string& name) {
+  for (const auto& p : head())
+    if (p.name == name) return p;
+  throw std::runtime_error("no part " + name);
+}
+
+// Positions of `p` with the keys at their weights (eq. 4).
+std::vector<glm::vec3> evaluate(const MeshPart& p, const std::map<std::string, float>& weights) {
+  std::vector<glm::vec3> out = p.positions;
+  for (const auto& [name, w] : weights)
+    if (const ShapeKey* k = p.find_key(name))
+      for (std::size_t v = 0; v < out.size(); ++v) out[v] += w * (k->positions[v] - p.positions[v]);
+  return out;
+}
+glm::vec3 landmark(const MeshPart& p, const std::vector<glm::vec3>& at, const std::string& name) {
+  const VertexGroup* g = p.find_group(name);
+  if (!g || g->vertices.empty()) throw std::runtime_error("no landmark " + name);
+  glm::vec3 sum{0.0f};
+  for (auto v : g->vertices) sum += at[v];
+  return sum / static_cast<float>(g->vertices.size());
+}
+
+struct Mouth {
+  float aperture, width, forward;  // lip gap at the midline; corner to corner; -y of the lips' rims
+};
+Mouth mouth(const std::string& key) {
+  const MeshPart& h = part("head");
+  const auto at = evaluate(h, {{key, 1.0f}});
+  return {landmark(h, at, "landmark.upper_lip_contact").z - landmark(h, at, "landmark.lower_lip_contact").z,
+          glm::length(landmark(h, at, "landmark.mouth_corner.L") - landmark(h, at, "landmark.mouth_corner.R")),
+          -0.5f * (landmark(h, at, "landmark.upper_lip_contact").y + landmark(h, at, "landmark.lower_lip_contact").y)};
+}
+
+TEST(Head, HasItsPartsAtTheDocumentedSizeAndIsDeterministic) {
+  std::vector<std::string> names;
+  std::size_t vertices = 0;
+  for (const auto& p : head()) names.push_back(p.name), vertices += p.positions.size();
+  EXPECT_EQ(names, (std::vector<std::string>{"head", "teeth", "tongue", "eyes", "section"}));
+  EXPECT_GE(vertices, 10000u);
+  EXPECT_LE(vertices, 30000u);
+  const auto again = build_head();
+  for (std::size_t i = 0; i < again.size(); ++i) EXPECT_EQ(again[i].positions, head()[i].positions) << again[i].name;
+  EXPECT_LT(build_head({0})[0].positions.size(), head()[0].positions.size());
+  EXPECT_THROW(build_head({3}), Error);
+}
+
+TEST(Head, SkinAndCavityAreOneClosedMostlyQuadSurface) {
+  const MeshPart& h = part("head");
+  // The island of the back pole (vertex 0): every edge in exactly two faces.
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;
+  std::vector<std::vector<std::uint32_t>> faces;
+  for (std::size_t f = 0, corner = 0; f < h.face_count(); corner += h.face_sizes[f++])
+    faces.emplace_back(h.face_vertices.begin() + static_cast<std::ptrdiff_t>(corner),
+                       h.face_vertices.begin() + static_cast<std::ptrdiff_t>(corner + h.face_sizes[f]));
+  std::set<std::uint32_t> island{0};
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (const auto& f : faces)
+      if (std::any_of(f.begin(), f.end(), [&](auto v) { return island.count(v); }))
+        for (auto v : f) grew |= island.insert(v).second;
+  }
+  std::size_t quads = 0, in_island = 0;
+  for (const auto& f : faces) {
+    if (!island.count(f[0])) continue;
+    ++in_island, quads += f.size() == 4;
+    for (std::size_t k = 0; k < f.size(); ++k) ++edges[std::minmax(f[k], f[(k + 1) % f.size()])];
+  }
+  for (const auto& [edge, count] : edges) ASSERT_EQ(count, 2) << "edge " << edge.first << "-" << edge.second;
+  EXPECT_GT(static_cast<double>(quads) / static_cast<double>(in_island), 0.95);
+  for (const char* slot : {"skin", "lips", "cavity", "gums", "brows"})
+    EXPECT_NE(std::find(h.materials.begin(), h.materials.end(), slot), h.materials.end()) << slot;
+}
+
+TEST(Head, KeysAreNamedAsTheEngineChannels) {
+  const Tracks t = animate(phonemize("mama"));
+  for (const Channel& c : t.channels) {
+    const MeshPart& target = c.group == "tongue" ? part("tongue") : part("head");
+    EXPECT_NE(target.find_key(c.name), nullptr) << c.name;
+  }
+  EXPECT_NE(part("head").find_key("eyes.blink.L"), nullptr);
+  EXPECT_NE(part("head").find_key("eyes.blink.R"), nullptr);
+  // The lower teeth and the tongue ride on the jaw: visemes that open it move them too.
+  EXPECT_NE(part("teeth").find_key("viseme.a"), nullptr);
+  EXPECT_NE(part("tongue").find_key("viseme.a"), nullptr);
+  EXPECT_EQ(part("teeth").find_key("viseme.p_b_m"), nullptr) << "a closed jaw leaves the teeth";
+}
+
+TEST(Head, LandmarksAreThere) {
+  for (const char* name : {"landmark.upper_lip", "landmark.lower_lip", "landmark.mouth_corner.L", "landmark.mouth_corner.R",
+                           "landmark.alveolar_ridge", "landmark.velum", "landmark.upper_eyelid.L", "landmark.lower_eyelid.L",
+                           "landmark.upper_eyelid.R", "landmark.lower_eyelid.R", "landmark.brow.L"})
+    EXPECT_NE(part("head").find_group(name), nullptr) << name;
+  EXPECT_NE(part("teeth").find_group("landmark.upper_teeth_edge"), nullptr);
+  EXPECT_NE(part("tongue").find_group("landmark.tongue_tip"), nullptr);
+  EXPECT_NE(part("tongue").find_group("landmark.tongue_back"), nullptr);
+}
+
+TEST(HeadGeometry, BilabialsCloseTheLipsAndLabiodentalsMeetTheTeeth) {
+  EXPECT_LT(std::abs(mouth("viseme.p_b_m").aperture), 0.001f) << "p b m: the lips meet";
+  const MeshPart& h = part("head");
+  const auto at = evaluate(h, {{"viseme.f_v", 1.0f}});
+  const auto teeth = evaluate(part("teeth"), {{"viseme.f_v", 1.0f}});
+  EXPECT_LT(glm::length(landmark(h, at, "landmark.lower_lip_contact") - landmark(part("teeth"), teeth, "landmark.upper_teeth_edge")), 0.002f)
+      << "f v: the lower lip on the upper incisors' edge";
+}
+
+TEST(HeadGeometry, OpennessWidthAndRoundingFollowTheVowels) {
+  const float sil = mouth("viseme.sil").width;
+  for (const ArticulationRow& row : articulation_table()) {
+    if (row.channel.starts_with("viseme.") && row.channel != "viseme.a") {
+      EXPECT_GT(mouth("viseme.a").aperture, mouth(row.channel).aperture) << "a opens more than " << row.channel;
+    }
+  }
+  EXPECT_GT(mouth("viseme.e").aperture, mouth("viseme.i").aperture);
+  EXPECT_GT(mouth("viseme.a").aperture, mouth("viseme.o").aperture);
+  EXPECT_GT(mouth("viseme.o").aperture, mouth("viseme.u").aperture);
+  EXPECT_GT(mouth("viseme.i").width, sil);
+  EXPECT_GT(mouth("viseme.e").width, sil);
+  EXPECT_LT(mouth("viseme.o").width, sil);
+  EXPECT_LT(mouth("viseme.u").width, mouth("viseme.o").width) << "u the narrowest";
+  EXPECT_GT(mouth("viseme.o").forward, mouth("viseme.sil").forward + 0.002f);
+  EXPECT_GT(mouth("viseme.u").forward, mouth("viseme.o").forward) << "u the most protruded";
+  EXPECT_GT(mouth("viseme.sh_zh").forward, mouth("viseme.sil").forward + 0.003f) << "ș j protrude";
+}
+
+TEST(HeadGeometry, TheUpperLipStaysAboveTheLowerForEveryVisemeAndEveryEvenMix) {
+  const MeshPart& h = part("head");
+  std::vector<std::string> visemes;
+  for (const ArticulationRow& row : articulation_table())
+    if (row.channel.starts_with("viseme.")) visemes.push_back(row.channel);
+  for (const auto& a : visemes)
+    for (const auto& b : visemes) {
+      const auto at = evaluate(h, a == b ? std::map<std::string, float>{{a, 1.0f}} : std::map<std::string, float>{{a, 0.5f}, {b, 0.5f}});
+      EXPECT_GE(landmark(h, at, "landmark.upper_lip_contact").z, landmark(h, at, "landmark.lower_lip_contact").z - 1e-4f) << a << " + " << b;
+      EXPECT_GT(landmark(h, at, "landmark.upper_lip").z, landmark(h, at, "landmark.lower_lip").z) << a << " + " << b;
+    }
+}
+
+// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
+glm::vec3 closest_on_triangle(const glm::vec3& p, const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
+  const glm::vec3 ab = b - a, ac = c - a, ap = p - a;
+  const float d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const glm::vec3 bp = p - b;
+  const float d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const float vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + ab * (d1 / (d1 - d3));
+  const glm::vec3 cp = p - c;
+  const float d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const float vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + ac * (d2 / (d2 - d6));
+  const float va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  const float denom = 1.0f / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+// Distance from p to the surface of the faces of `m` whose corners all satisfy `keep`.
+template <typename Keep>
+float surface_distance(const MeshPart& m, const glm::vec3& p, Keep keep) {
+  float best = 1e9f;
+  for (std::size_t f = 0, corner = 0; f < m.face_count(); corner += m.face_sizes[f++]) {
+    const auto* v = &m.face_vertices[corner];
+    bool all = true;
+    for (std::uint32_t k = 0; k < m.face_sizes[f]; ++k) all = all && keep(m.positions[v[k]]);
+    if (!all) continue;
+    for (std::uint32_t k = 1; k + 1 < m.face_sizes[f]; ++k)
+      best = std::min(best, glm::length(p - closest_on_triangle(p, m.positions[v[0]], m.positions[v[k]], m.positions[v[k + 1]])));
+  }
+  return best;
+}
+
+TEST(HeadGeometry, TheTongueReachesTeethRidgeAndVelum) {
+  const MeshPart& tongue = part("tongue");
+  const MeshPart& h = part("head");
+  const auto rest_h = evaluate(h, {});
+  const float edge = landmark(part("teeth"), part("teeth").positions, "landmark.upper_teeth_edge").z;
+  // t d n: the tip against the upper incisors (their vertices are above the edge).
+  const auto dental = evaluate(tongue, {{"tongue.dental", 1.0f}});
+  EXPECT_LT(surface_distance(part("teeth"), landmark(tongue, dental, "landmark.tongue_tip"), [&](const glm::vec3& q) { return q.z > edge - 1e-4f; }), 0.001f);
+  // l r: the tip at the alveolar ridge.
+  for (const char* key : {"tongue.lateral", "tongue.trill"}) {
+    const auto at = evaluate(tongue, {{key, 1.0f}});
+    EXPECT_LT(glm::length(landmark(tongue, at, "landmark.tongue_tip") - landmark(h, rest_h, "landmark.alveolar_ridge")), 0.0025f) << key;
+  }
+  // k g: the back up to the velum.
+  const float rest = glm::length(landmark(tongue, tongue.positions, "landmark.tongue_back") - landmark(h, rest_h, "landmark.velum"));
+  const auto velar = evaluate(tongue, {{"tongue.velar", 1.0f}});
+  const float raised = glm::length(landmark(tongue, velar, "landmark.tongue_back") - landmark(h, rest_h, "landmark.velum"));
+  EXPECT_LT(raised, 0.003f);
+  EXPECT_LT(raised, 0.5f * rest);
+}
+
+TEST(HeadGeometry, BlinksCloseTheEyelidsSideBySide) {
+  const MeshPart& h = part("head");
+  auto gap = [&](const std::map<std::string, float>& keys, const char* side) {
+    const auto at = evaluate(h, keys);
+    return glm::length(landmark(h, at, std::string("landmark.upper_eyelid.") + side) - landmark(h, at, std::string("landmark.lower_eyelid.") + side));
+  };
+  EXPECT_GT(gap({}, "L"), 0.006f) << "open at rest";
+  EXPECT_LT(gap({{"eyes.blink", 1.0f}}, "L"), 0.001f);
+  EXPECT_LT(gap({{"eyes.blink", 1.0f}}, "R"), 0.001f);
+  EXPECT_LT(gap({{"eyes.blink.L", 1.0f}}, "L"), 0.001f);
+  EXPECT_GT(gap({{"eyes.blink.L", 1.0f}}, "R"), 0.006f) << "the left blink leaves the right eye open";
+}
+
+TEST(HeadGeometry, EmotionsMoveTheBrowsFarMoreThanTheLips) {
+  const MeshPart& h = part("head");
+  for (const ArticulationRow& row : articulation_table()) {
+    if (!row.channel.starts_with("emotion.")) continue;
+    const auto at = evaluate(h, {{row.channel, 1.0f}});
+    const float brow = glm::length(landmark(h, at, "landmark.brow.L") - landmark(h, h.positions, "landmark.brow.L"));
+    float lips = 0.0f;
+    for (const char* l : {"landmark.upper_lip", "landmark.lower_lip", "landmark.upper_lip_contact", "landmark.lower_lip_contact"})
+      lips = std::max(lips, glm::length(landmark(h, at, l) - landmark(h, h.positions, l)));
+    EXPECT_GT(brow, 0.001f) << row.channel;
+    EXPECT_LT(lips, 0.35f * brow) << row.channel << ": lips " << lips << ", brow " << brow;
+  }
+}
+
+TEST(HeadGeometry, NoKeyMovesTheSkullBehindTheFace) {
+  for (const MeshPart& p : head())
+    for (const ShapeKey& k : p.keys)
+      for (std::size_t v = 0; v < p.positions.size(); ++v) {
+        const glm::vec3& q = p.positions[v];
+        if (q.y > 0.035f || q.z > 0.095f) {
+          ASSERT_LT(glm::length(k.positions[v] - q), 1e-6f) << p.name << " " << k.name << " moves vertex " << v;
+        }
+      }
+}
+
+TEST(HeadGeometry, TheSectionFollowsTheHeadsKeys) {
+  const MeshPart& cap = part("section");
+  ASSERT_EQ(cap.face_count(), 1u);
+  EXPECT_EQ(cap.keys.size(), part("head").keys.size());
+  for (const auto& q : cap.positions) EXPECT_EQ(q.x, 0.0f) << "the section lies in the mid-sagittal plane";
+  for (const auto& k : cap.keys)
+    for (const auto& q : k.positions) ASSERT_EQ(q.x, 0.0f) << k.name;
+}
+
+}  // namespace
+}  // namespace rovis
