@@ -45,13 +45,13 @@ set_tests_properties(python.example_plot_dominance PROPERTIES LABELS python
 # Every Blender lane runs the same add-on tests through the same harness, and proves the
 # harness once per lane: a deliberately failing test must turn the run red (expect_failure.py
 # checks both the non-zero exit and that the failure was that assertion, inside Blender).
-set(addon_tests "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_addon.py")
+set(addon_tests "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_addon.py" "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_head.py")
 set(failing_test "${CMAKE_CURRENT_SOURCE_DIR}/blender/selfcheck/test_deliberate_failure.py")
 set(expect_failure ${Python_EXECUTABLE} "${CMAKE_CURRENT_SOURCE_DIR}/blender/expect_failure.py" --)
 
 function(rovis_blender_lane label)
   cmake_parse_arguments(ARG "" "TIMEOUT" "COMMAND" ${ARGN})
-  add_test(NAME ${label}.addon COMMAND ${ARG_COMMAND} "${addon_tests}")
+  add_test(NAME ${label}.addon COMMAND ${ARG_COMMAND} ${addon_tests})
   add_test(NAME ${label}.harness-fails-on-assertion COMMAND ${expect_failure} ${ARG_COMMAND} "${failing_test}")
   set_tests_properties(${label}.addon ${label}.harness-fails-on-assertion PROPERTIES
     LABELS ${label} TIMEOUT ${ARG_TIMEOUT} RUN_SERIAL TRUE)

@@ -20,6 +20,10 @@ def register():
 
     for cls in operators.classes:
         bpy.utils.register_class(cls)
+    for name, prop in operators.properties.items():
+        setattr(bpy.types.Object, name, prop)
+    for menu, draw in operators.menus:
+        menu.append(draw)
 
 
 def unregister():
@@ -27,5 +31,9 @@ def unregister():
 
     from . import operators
 
+    for menu, draw in operators.menus:
+        menu.remove(draw)
+    for name in operators.properties:
+        delattr(bpy.types.Object, name)
     for cls in reversed(operators.classes):
         bpy.utils.unregister_class(cls)

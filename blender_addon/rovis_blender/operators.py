@@ -23,4 +23,59 @@ class ROVIS_OT_describe_text(bpy.types.Operator):
         return {"FINISHED"}
 
 
-classes = (ROVIS_OT_describe_text,)
+class ROVIS_OT_add_head(bpy.types.Operator):
+    """Add the bundled RoVis head: face, teeth, tongue and eyes with RoVis's shape keys"""
+
+    bl_idname = "rovis.add_head"
+    bl_label = "RoVis Head"
+    bl_options = {"REGISTER", "UNDO"}
+
+    name: bpy.props.StringProperty(name="Name", default=logic.head.HEAD_NAME)
+    level: bpy.props.IntProperty(name="Detail", description="0 coarse, 1 default, 2 fine", default=1, min=0, max=2)
+
+    def execute(self, context):
+        from .adapters import head
+
+        try:
+            obj = head.add_head(name=self.name, level=self.level, collection=context.collection)
+        except (ValueError, RuntimeError) as error:
+            self.report({"ERROR"}, str(error))
+            return {"CANCELLED"}
+        obj.location = context.scene.cursor.location
+        for selected in context.selected_objects:
+            selected.select_set(False)
+        obj.select_set(True)
+        context.view_layer.objects.active = obj
+        return {"FINISHED"}
+
+
+def draw_add_menu(self, context):
+    self.layout.operator(ROVIS_OT_add_head.bl_idname, icon="MONKEY")
+
+
+def _update_transparency(obj, context):
+    from .adapters import head
+
+    if obj.get("rovis_head"):
+        head.set_transparency(obj, obj.rovis_transparency)
+
+
+def _update_cutaway(obj, context):
+    from .adapters import head
+
+    if obj.get("rovis_head"):
+        head.set_cutaway(obj, obj.rovis_cutaway)
+
+
+# Per-object view settings of the bundled head; they keep with the .blend and undo.
+properties = {
+    "rovis_transparency": bpy.props.FloatProperty(
+        name="Transparency", description="See-through skin, teeth and cavity, to watch the tongue",
+        default=0.0, min=0.0, max=1.0, subtype="FACTOR", update=_update_transparency),
+    "rovis_cutaway": bpy.props.BoolProperty(
+        name="Cut-away", description="Hide the left half: a mid-sagittal view of lips, teeth and tongue",
+        default=False, update=_update_cutaway),
+}
+
+classes = (ROVIS_OT_describe_text, ROVIS_OT_add_head)
+menus = ((bpy.types.VIEW3D_MT_mesh_add, draw_add_menu),)

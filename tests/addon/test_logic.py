@@ -35,3 +35,26 @@ def test_importing_the_logic_needs_no_bpy():
 def test_bad_text_raises_input_error_for_the_operator_to_report():
     with pytest.raises(rovis.InputError):
         logic.describe_text(rovis, "<vesle> Bună")
+
+
+def test_cutaway_keeps_the_right_half_and_the_whole_tongue():
+    import numpy as np
+
+    positions = np.array([[-0.01, 0, 0], [0.0, 0, 0], [0.02, 0, 0]], dtype=np.float32)
+    assert logic.head.cutaway_vertices(positions, "head").tolist() == [0, 1]  # the midline stays
+    assert logic.head.cutaway_vertices(positions, "tongue").tolist() == [0, 1, 2]
+
+
+def test_transparency_maps_to_an_opacity_and_refuses_nonsense():
+    assert logic.head.opacity_for(0.0) == 1.0
+    assert 0.0 < logic.head.opacity_for(1.0) < 0.1  # a faint outline of the face stays
+    with pytest.raises(ValueError, match="transparency"):
+        logic.head.opacity_for(1.5)
+
+
+def test_every_material_slot_of_the_head_has_a_look():
+    slots = {slot for part in rovis.build_head(0) for slot in part["materials"]}
+    assert {"skin", "lips", "teeth", "gums", "tongue", "cavity", "eyes"} <= slots
+    assert slots <= set(logic.head.LOOKS)
+    names = [logic.head.part_object_name("Ana", part["name"]) for part in rovis.build_head(0)]
+    assert names == ["Ana", "Ana.teeth", "Ana.tongue", "Ana.eyes", "Ana.section"]

@@ -58,6 +58,7 @@ def _mesh_object(part, name, collection):
         for key, coords in part["keys"].items():
             block = obj.shape_key_add(name=key, from_mix=False)
             block.data.foreach_set("co", np.ascontiguousarray(coords, dtype=np.float32).ravel())
+            block.value = 0.0  # not every version starts a new key at 0
     modifier = obj.modifiers.new(logic.CUTAWAY_MODIFIER, "MASK")
     modifier.vertex_group = logic.CUTAWAY_GROUP
     modifier.show_viewport = modifier.show_render = False

@@ -1,0 +1,10 @@
+"""RoVis's Python API inside Blender, for scripts and pipelines:
+
+    import rovis_blender.api as rovis
+    head = rovis.add_head(name="RoVis Head")
+    rovis.set_transparency(head, 0.7)
+    rovis.set_cutaway(head, True)
+"""
+from .adapters.head import add_head, head_parts, set_cutaway, set_transparency
+
+__all__ = ["add_head", "head_parts", "set_cutaway", "set_transparency"]

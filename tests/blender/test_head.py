@@ -1,0 +1,106 @@
+"""The bundled head inside Blender: created by the operator and the API, with its parts, keys,
+landmarks and views; the evaluated mesh shows what the keys promise."""
+import importlib
+import time
+
+import bpy
+import numpy as np
+import pytest
+
+
+@pytest.fixture
+def api(addon):
+    # The installed package's name differs: rovis_blender as an add-on, bl_ext.*.rovis_blender
+    # as an extension.
+    return importlib.import_module(addon.__name__ + ".api")
+
+
+@pytest.fixture
+def head(api):
+    bpy.ops.wm.read_homefile(use_empty=True)
+    return api.add_head(name="RoVis Head")
+
+
+def evaluated(obj):
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    mesh = obj.evaluated_get(depsgraph).to_mesh()
+    try:
+        co = np.empty(len(mesh.vertices) * 3, dtype=np.float32)
+        mesh.vertices.foreach_get("co", co)
+        return co.reshape(-1, 3)
+    finally:
+        obj.evaluated_get(depsgraph).to_mesh_clear()
+
+
+def landmark(obj, name, positions):
+    group = obj.vertex_groups[name].index
+    members = [v.index for v in obj.data.vertices if any(g.group == group for g in v.groups)]
+    return positions[members].mean(axis=0)
+
+
+def test_add_head_builds_parts_as_children_quickly(api):
+    bpy.ops.wm.read_homefile(use_empty=True)
+    start = time.perf_counter()
+    head = api.add_head(name="Ana")
+    elapsed = time.perf_counter() - start
+    assert elapsed < 3.0, f"building the head took {elapsed:.2f} s"
+    assert sorted(c.name for c in head.children) == ["Ana.eyes", "Ana.section", "Ana.teeth", "Ana.tongue"]
+    keys = head.data.shape_keys.key_blocks
+    assert keys[0].name == "Basis" and "viseme.a" in keys and "emotion.trist" in keys and "eyes.blink.L" in keys
+    assert "tongue.dental" in bpy.data.objects["Ana.tongue"].data.shape_keys.key_blocks
+    assert {m.name for m in head.data.materials} >= {"RoVis skin", "RoVis lips", "RoVis cavity"}
+    assert "landmark.upper_lip" in head.vertex_groups and "landmark.velum" in head.vertex_groups
+    total = sum(len(o.data.vertices) for o in [head, *head.children])
+    assert 10000 <= total <= 30000
+
+
+def test_the_operator_adds_a_head_at_the_cursor_with_undo_support(addon):
+    bpy.ops.wm.read_homefile(use_empty=True)
+    bpy.context.scene.cursor.location = (1.0, 2.0, 0.5)
+    assert bpy.ops.rovis.add_head() == {"FINISHED"}
+    head = bpy.context.view_layer.objects.active
+    assert head.name == "RoVis Head" and tuple(head.location) == pytest.approx((1.0, 2.0, 0.5))
+    assert "UNDO" in bpy.types.ROVIS_OT_add_head.bl_options
+    # The Add > Mesh menu lists it.
+    assert any(getattr(f, "__name__", "") == "draw_add_menu" for f in bpy.types.VIEW3D_MT_mesh_add._dyn_ui_initialize())
+
+
+def test_building_twice_gives_the_same_mesh(head, api):
+    other = api.add_head(name="Twin")
+    a, b = evaluated(head), evaluated(other)
+    assert np.array_equal(a, b)
+
+
+def test_bilabial_key_closes_the_lips_in_the_evaluated_mesh(head):
+    keys = head.data.shape_keys.key_blocks
+    keys["viseme.a"].value = 1.0
+    opened = evaluated(head)
+    keys["viseme.a"].value = 0.0
+    keys["viseme.p_b_m"].value = 1.0
+    closed = evaluated(head)
+    gap = lambda p: landmark(head, "landmark.upper_lip_contact", p)[2] - landmark(head, "landmark.lower_lip_contact", p)[2]
+    assert gap(opened) > 0.015
+    assert abs(gap(closed)) < 0.001
+
+
+def test_cutaway_hides_the_left_half_and_shows_the_section(head, api):
+    section = bpy.data.objects["RoVis Head.section"]
+    assert section.hide_render
+    whole = evaluated(head)
+    api.set_cutaway(head, True)
+    half = evaluated(head)
+    assert whole[:, 0].max() > 0.05 and half[:, 0].max() <= 1e-5
+    assert not section.hide_render and not section.hide_viewport
+    assert len(evaluated(bpy.data.objects["RoVis Head.tongue"])) == len(bpy.data.objects["RoVis Head.tongue"].data.vertices)
+    head.rovis_cutaway = False  # the property drives the same switch
+    assert section.hide_render and len(evaluated(head)) == len(whole)
+
+
+def test_transparency_reaches_workbench_and_eevee_materials(head):
+    head.rovis_transparency = 0.75
+    skin = bpy.data.materials["RoVis skin"]
+    assert skin.diffuse_color[3] == pytest.approx(1.0 - 0.92 * 0.75)
+    assert skin.node_tree.nodes["Principled BSDF"].inputs["Alpha"].default_value == pytest.approx(skin.diffuse_color[3])
+    assert bpy.data.materials["RoVis tongue"].diffuse_color[3] == 1.0, "the tongue stays opaque"
+    head.rovis_transparency = 0.0
+    assert skin.diffuse_color[3] == 1.0
