@@ -1,7 +1,6 @@
 """The bundled head inside Blender: created by the operator and the API, with its parts, keys,
 landmarks and views; the evaluated mesh shows what the keys promise."""
 import importlib
-import time
 
 import bpy
 import numpy as np
@@ -38,12 +37,10 @@ def landmark(obj, name, positions):
     return positions[members].mean(axis=0)
 
 
-def test_add_head_builds_parts_as_children_quickly(api):
+def test_add_head_builds_parts_as_children(api):
+    # How long it takes is measured by benchmarks/head_in_blender.py, not here.
     bpy.ops.wm.read_homefile(use_empty=True)
-    start = time.perf_counter()
     head = api.add_head(name="Ana")
-    elapsed = time.perf_counter() - start
-    assert elapsed < 3.0, f"building the head took {elapsed:.2f} s"
     assert sorted(c.name for c in head.children) == ["Ana.eyes", "Ana.section", "Ana.teeth", "Ana.tongue"]
     keys = head.data.shape_keys.key_blocks
     assert keys[0].name == "Basis" and "viseme.a" in keys and "emotion.trist" in keys and "eyes.blink.L" in keys
