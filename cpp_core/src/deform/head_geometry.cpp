@@ -39,8 +39,8 @@ float ellipsoid(const vec3& p, const vec3& centre, const vec3& radii) {
 constexpr float kEyeX = 0.031f, kEyeY = -0.071f, kEyeZ = 0.024f, kEyeRadius = 0.0118f;
 
 float skull(const vec3& p) {
-  float d = ellipsoid(p, {0.0f, 0.006f, 0.032f}, {0.074f, 0.094f, 0.092f});             // cranium
-  d = smin(d, ellipsoid(p, {0.0f, -0.036f, -0.040f}, {0.058f, 0.068f, 0.066f}), 0.03f);  // face and jaw
+  float d = ellipsoid(p, {0.0f, 0.006f, 0.028f}, {0.076f, 0.094f, 0.088f});             // cranium
+  d = smin(d, ellipsoid(p, {0.0f, -0.036f, -0.038f}, {0.062f, 0.068f, 0.062f}), 0.03f);  // face and jaw
   d = smin(d, ellipsoid(p, {0.0f, -0.08f, -0.086f}, {0.023f, 0.02f, 0.019f}), 0.025f);  // chin
   for (float side : {-1.0f, 1.0f}) {
     d = smin(d, ellipsoid(p, {side * 0.043f, -0.062f, -0.004f}, {0.022f, 0.02f, 0.021f}), 0.02f);   // cheekbones
@@ -49,7 +49,7 @@ float skull(const vec3& p) {
   d = smin(d, ellipsoid(p, {0.0f, -0.077f, 0.047f}, {0.056f, 0.013f, 0.012f}), 0.018f);  // brow ridge
   d = smin(d, ellipsoid(p, {0.0f, -0.093f, 0.004f}, {0.0085f, 0.016f, 0.028f}), 0.012f); // nose bridge
   d = smin(d, ellipsoid(p, {0.0f, -0.109f, -0.022f}, {0.0105f, 0.01f, 0.0095f}), 0.01f); // nose tip
-  d = smin(d, ellipsoid(p, {0.0f, 0.024f, -0.102f}, {0.046f, 0.046f, 0.066f}), 0.03f);   // neck
+  d = smin(d, ellipsoid(p, {0.0f, 0.03f, -0.112f}, {0.041f, 0.043f, 0.07f}), 0.03f);    // neck
   for (float side : {-1.0f, 1.0f})  // eye sockets, a little larger than the eyeballs
     d = smax(d, -(glm::length(p - vec3{side * kEyeX, kEyeY, kEyeZ}) - (kEyeRadius + 0.002f)), 0.011f);
   return d;
