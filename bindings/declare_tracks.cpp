@@ -4,6 +4,7 @@
 #include "declare.hpp"
 #include "rovis/phonology/phonemize.hpp"
 #include "rovis/tracks/animation.hpp"
+#include "rovis/tracks/keys.hpp"
 #include "rovis/tracks/track.hpp"
 
 namespace py = pybind11;
@@ -71,6 +72,28 @@ void declare_tracks(py::module_& m) {
              return py::array_t<float>({sampled->frame_count, sampled->channels.size()}, sampled->weights.data(), owner);
            }, py::arg("fps"), py::arg("start") = py::none(), py::arg("end") = py::none(),
            "A frames x channels float32 matrix from start to end (default: the whole animation).")
+      .def("keys", [](const Tracks& t, double tolerance) {
+             KeySet keys;
+             {
+               py::gil_scoped_release release;
+               keys = fit_keys(t, tolerance);
+             }
+             // Per moving channel: rows of (time, value, left handle time, value, right handle time, value).
+             py::dict out;
+             for (const ChannelKeys& ck : keys.channels) {
+               if (ck.keys.empty()) continue;
+               py::array_t<double> rows({static_cast<py::ssize_t>(ck.keys.size()), py::ssize_t{6}});
+               double* row = rows.mutable_data();
+               for (const Key& k : ck.keys) {
+                 *row++ = k.time, *row++ = k.value, *row++ = k.left_time, *row++ = k.left_value, *row++ = k.right_time,
+                 *row++ = k.right_value;
+               }
+               out[py::str(t.channels[ck.channel].name)] = rows;
+             }
+             return out;
+           }, py::arg("tolerance") = 0.01,
+           "Editable Bezier keys per moving channel, within `tolerance` of the curve: {channel: (n, 6) array of "
+           "time, value, left handle (time, value), right handle (time, value)}, times in seconds.")
       .def_property_readonly("words", [](const Tracks& t) {
         std::vector<std::tuple<std::uint32_t, double, double>> out;
         for (const auto& w : t.words) out.emplace_back(w.word, w.start.count(), w.end.count());

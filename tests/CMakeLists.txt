@@ -45,7 +45,8 @@ set_tests_properties(python.example_plot_dominance PROPERTIES LABELS python
 # Every Blender lane runs the same add-on tests through the same harness, and proves the
 # harness once per lane: a deliberately failing test must turn the run red (expect_failure.py
 # checks both the non-zero exit and that the failure was that assertion, inside Blender).
-set(addon_tests "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_addon.py" "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_head.py")
+set(addon_tests "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_addon.py" "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_head.py"
+  "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_generate.py")
 set(failing_test "${CMAKE_CURRENT_SOURCE_DIR}/blender/selfcheck/test_deliberate_failure.py")
 set(expect_failure ${Python_EXECUTABLE} "${CMAKE_CURRENT_SOURCE_DIR}/blender/expect_failure.py" --)
 

@@ -4,7 +4,10 @@
     head = rovis.add_head(name="RoVis Head")
     rovis.set_transparency(head, 0.7)
     rovis.set_cutaway(head, True)
+    summary = rovis.generate(head, "<vesel> Bună ziua! <vesel>", rate=0.8)
+    rovis.clear(head)
 """
+from .adapters.generate import clear, generate
 from .adapters.head import add_head, head_parts, set_cutaway, set_transparency
 
-__all__ = ["add_head", "head_parts", "set_cutaway", "set_transparency"]
+__all__ = ["add_head", "clear", "generate", "head_parts", "set_cutaway", "set_transparency"]

@@ -49,6 +49,61 @@ class ROVIS_OT_add_head(bpy.types.Operator):
         return {"FINISHED"}
 
 
+class ROVIS_OT_generate(bpy.types.Operator):
+    """Animate the active object saying the text: visemes, tongue, emotions and blinks as keys"""
+
+    bl_idname = "rovis.generate"
+    bl_label = "Generate"
+    bl_options = {"REGISTER", "UNDO"}
+
+    text: bpy.props.StringProperty(name="Text", default="Bună ziua!")
+    rate: bpy.props.FloatProperty(name="Speech rate", default=1.0, min=0.1, max=4.0)
+    density: bpy.props.EnumProperty(name="Keys", items=(
+        ("bezier", "Sparse Bezier", "A few editable keys per sound"),
+        ("frames", "Every frame", "A key on every frame")), default="bezier")
+    skip_missing: bpy.props.BoolProperty(name="Skip missing keys", default=False,
+                                         description="Warn about shape keys the rig lacks instead of stopping")
+
+    @classmethod
+    def poll(cls, context):
+        return context.active_object is not None
+
+    def execute(self, context):
+        from .adapters import generate
+
+        try:
+            result = generate.generate(context.active_object, self.text, rate=self.rate, density=self.density,
+                                       on_missing="skip" if self.skip_missing else "error")
+        except (ValueError, RuntimeError) as error:  # InputError and MappingError are ValueErrors
+            self.report({"ERROR"}, str(error))
+            return {"CANCELLED"}
+        for warning in result["diagnostics"]:
+            self.report({"WARNING"}, warning)
+        if result["skipped"]:
+            self.report({"WARNING"}, "skipped shape keys the rig lacks: " + ", ".join(result["skipped"]))
+        self.report({"INFO"}, f"RoVis: {result['keys']} keys on {result['curves']} shape keys, "
+                              f"frames {result['frame_start']}-{result['frame_end']:.0f}")
+        return {"FINISHED"}
+
+
+class ROVIS_OT_clear(bpy.types.Operator):
+    """Remove RoVis's animation from the active object; your own keys stay"""
+
+    bl_idname = "rovis.clear"
+    bl_label = "Clear"
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context):
+        return context.active_object is not None
+
+    def execute(self, context):
+        from .adapters import generate
+
+        generate.clear(context.active_object)
+        return {"FINISHED"}
+
+
 def draw_add_menu(self, context):
     self.layout.operator(ROVIS_OT_add_head.bl_idname, icon="MONKEY")
 
@@ -77,5 +132,5 @@ properties = {
         default=False, update=_update_cutaway),
 }
 
-classes = (ROVIS_OT_describe_text, ROVIS_OT_add_head)
+classes = (ROVIS_OT_describe_text, ROVIS_OT_add_head, ROVIS_OT_generate, ROVIS_OT_clear)
 menus = ((bpy.types.VIEW3D_MT_mesh_add, draw_add_menu),)

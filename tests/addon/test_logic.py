@@ -58,3 +58,62 @@ def test_every_material_slot_of_the_head_has_a_look():
     assert slots <= set(logic.head.LOOKS)
     names = [logic.head.part_object_name("Ana", part["name"]) for part in rovis.build_head(0)]
     assert names == ["Ana", "Ana.teeth", "Ana.tongue", "Ana.eyes", "Ana.section"]
+
+
+def test_presets_are_detected_from_the_rigs_key_names():
+    presets = logic.mapping.load_presets()
+    assert set(presets) >= {"bundled_head", "arkit", "oculus", "vrm", "preston_blair"}
+    detect = logic.mapping.detect_preset
+    assert detect({"Head": ["viseme.a", "viseme.p_b_m", "eyes.blink"]}, presets) == "bundled_head"
+    assert detect({"Face": ["jawOpen", "mouthFunnel", "mouthPucker", "eyeBlinkLeft"]}, presets) == "arkit"
+    assert detect({"Wolf3D_Head": ["viseme_sil", "viseme_PP", "viseme_aa"]}, presets) == "oculus"
+    assert detect({"Face": ["aa", "ih", "ou", "blink", "happy"]}, presets) == "vrm"
+    assert detect({"Mouth": ["A", "B", "C", "D", "X"]}, presets) == "preston_blair"
+    assert detect({"Cube": ["Key 1"]}, presets) is None
+
+
+def test_every_preset_names_only_real_channels():
+    channels = set(rovis.animate("mama").channels)
+    for preset in logic.mapping.load_presets().values():
+        assert set(preset.channels) <= channels, preset.id
+        assert all(0.0 < w <= 1.0 for targets in preset.channels.values() for w in targets.values()), preset.id
+
+
+def test_missing_keys_are_listed_or_skipped():
+    presets = logic.mapping.load_presets()
+    channels = rovis.animate("mama").channels
+    rig = {"Face": ["viseme_sil", "viseme_aa", "viseme_PP"]}
+    with pytest.raises(logic.mapping.MappingError, match="keys viseme_CH, viseme_DD, viseme_E, viseme_FF, viseme_I,") as error:
+        logic.mapping.resolve(presets["oculus"], channels, rig)
+    assert "eyeBlinkLeft" not in str(error.value), "a rig without blink keys just does not blink"
+    mapping = logic.mapping.resolve(presets["oculus"], channels, rig, on_missing="skip")
+    assert "viseme_O" in mapping.skipped and mapping.targets["viseme.a"] == [("Face", "viseme_aa", 1.0)]
+
+
+def test_identity_maps_each_channel_onto_every_part_that_has_it():
+    presets = logic.mapping.load_presets()
+    rig = {"Head": ["viseme.a", "eyes.blink"], "Head.teeth": ["viseme.a"]}
+    mapping = logic.mapping.resolve(presets["bundled_head"], ["viseme.a", "eyes.blink", "tongue.low"], rig)
+    assert mapping.targets == {"viseme.a": [("Head", "viseme.a", 1.0), ("Head.teeth", "viseme.a", 1.0)],
+                               "eyes.blink": [("Head", "eyes.blink", 1.0)]}
+
+
+def test_key_plan_scales_single_channels_and_samples_mixes():
+    import numpy as np
+
+    tracks = rovis.animate("mama are mere")
+    rig = {"Face": ["jawOpen", "mouthClose", "mouthPressLeft", "mouthPressRight", "mouthLowerDownLeft", "mouthLowerDownRight"]}
+    presets = logic.mapping.load_presets()
+    mapping = logic.mapping.resolve(presets["arkit"], tracks.channels, rig, on_missing="skip")
+    plans = {p.key: p for p in logic.keyplan.plan_curves(tracks, mapping, logic.keyplan.Settings(fps=24, frame_start=10))}
+    # jawOpen mixes several visemes: a LINEAR key on every frame, from the start frame on.
+    jaw = plans["jawOpen"]
+    assert jaw.interpolation == "LINEAR" and jaw.frames[0] == 10 and np.all(np.diff(jaw.frames) == 1)
+    assert 0.0 <= jaw.values.min() and jaw.values.max() <= 1.0
+    # mouthClose takes viseme.p_b_m alone, weighted 0.6: its Bezier keys scaled.
+    close = plans["mouthClose"]
+    rows = tracks.keys()["viseme.p_b_m"]
+    assert close.interpolation == "BEZIER"
+    assert np.allclose(close.values, 0.6 * rows[:, 1]) and np.allclose(close.frames, 10 + 24 * rows[:, 0])
+    with pytest.raises(ValueError, match="density"):
+        logic.keyplan.plan_curves(tracks, mapping, logic.keyplan.Settings(fps=24, density="sparse"))

@@ -1,34 +1,14 @@
 """The bundled head inside Blender: created by the operator and the API, with its parts, keys,
 landmarks and views; the evaluated mesh shows what the keys promise."""
-import importlib
-
 import bpy
 import numpy as np
 import pytest
 
 
 @pytest.fixture
-def api(addon):
-    # The installed package's name differs: rovis_blender as an add-on, bl_ext.*.rovis_blender
-    # as an extension.
-    return importlib.import_module(addon.__name__ + ".api")
-
-
-@pytest.fixture
 def head(api):
     bpy.ops.wm.read_homefile(use_empty=True)
     return api.add_head(name="RoVis Head")
-
-
-def evaluated(obj):
-    depsgraph = bpy.context.evaluated_depsgraph_get()
-    mesh = obj.evaluated_get(depsgraph).to_mesh()
-    try:
-        co = np.empty(len(mesh.vertices) * 3, dtype=np.float32)
-        mesh.vertices.foreach_get("co", co)
-        return co.reshape(-1, 3)
-    finally:
-        obj.evaluated_get(depsgraph).to_mesh_clear()
 
 
 def landmark(obj, name, positions):
@@ -62,13 +42,13 @@ def test_the_operator_adds_a_head_at_the_cursor_with_undo_support(addon):
     assert any(getattr(f, "__name__", "") == "draw_add_menu" for f in bpy.types.VIEW3D_MT_mesh_add._dyn_ui_initialize())
 
 
-def test_building_twice_gives_the_same_mesh(head, api):
+def test_building_twice_gives_the_same_mesh(head, api, evaluated):
     other = api.add_head(name="Twin")
     a, b = evaluated(head), evaluated(other)
     assert np.array_equal(a, b)
 
 
-def test_bilabial_key_closes_the_lips_in_the_evaluated_mesh(head):
+def test_bilabial_key_closes_the_lips_in_the_evaluated_mesh(head, evaluated):
     keys = head.data.shape_keys.key_blocks
     keys["viseme.a"].value = 1.0
     opened = evaluated(head)
@@ -80,7 +60,7 @@ def test_bilabial_key_closes_the_lips_in_the_evaluated_mesh(head):
     assert abs(gap(closed)) < 0.001
 
 
-def test_cutaway_hides_the_left_half_and_shows_the_section(head, api):
+def test_cutaway_hides_the_left_half_and_shows_the_section(head, api, evaluated):
     section = bpy.data.objects["RoVis Head.section"]
     assert section.hide_render
     whole = evaluated(head)

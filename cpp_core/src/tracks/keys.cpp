@@ -401,6 +401,12 @@ KeySet fit_keys(const Tracks& tracks, double tolerance) {
         }
         keys.resize(anchor + 1);
       }
+      // The outer handles of the first and last keys, flat and as long as their inner ones.
+      if (!keys.empty()) {
+        Key &first = keys.front(), &last = keys.back();
+        first.left_time = first.time - (first.right_time - first.time), first.left_value = first.value;
+        last.right_time = last.time + (last.time - last.left_time), last.right_value = last.value;
+      }
       out.key_count += keys.size();
       out.channels.push_back(std::move(channel_keys));
     }

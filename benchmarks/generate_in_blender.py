@@ -1,0 +1,50 @@
+"""Times Generate for ten minutes of dialogue on the bundled head (the issue allows 1 s), with
+sparse Bezier keys and with a key on every frame, beside the naive per-frame keyframe_insert.
+
+    blender -b --factory-startup --python benchmarks/generate_in_blender.py
+    ~/.cache/rovis/bpy-5.0.1/bin/python benchmarks/generate_in_blender.py      (PyPI's bpy)
+"""
+import os
+import sys
+import time
+
+import bpy
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "blender_addon"))
+from rovis_blender import api, native  # noqa: E402
+
+core = native.require_core()
+with open(os.path.join(HERE, "running_text.txt"), encoding="utf-8") as f:
+    sample = f.read()
+text = sample
+while core.animate(text).duration < 600.0:
+    text += "\n" + sample
+seconds = core.animate(text).duration
+words = len(text.split())
+
+bpy.ops.wm.read_homefile(use_empty=True)
+bpy.context.scene.render.fps = 24
+head = api.add_head()
+for density in ("bezier", "frames"):
+    runs = []
+    for _ in range(3):
+        start = time.perf_counter()
+        result = api.generate(head, text, density=density)
+        runs.append(time.perf_counter() - start)
+    print(f"generate_in_blender: Blender {bpy.app.version_string}, {words} words, {seconds:.0f} s of speech, "
+          f"density {density}: {result['keys']} keys on {result['curves']} curves in {min(runs):.2f} s (best of 3)")
+
+# The naive way: keyframe_insert on every frame, 40 keys. It grows faster than linearly, so
+# measure a short stretch and say what a straight line would give for 14,400 frames.
+blocks = [b for b in head.data.shape_keys.key_blocks[1:41]]
+api.clear(head)
+frames = 240
+start = time.perf_counter()
+for frame in range(1, frames + 1):
+    for block in blocks:
+        block.value = 0.5
+        block.keyframe_insert("value", frame=frame)
+naive = time.perf_counter() - start
+print(f"generate_in_blender: keyframe_insert, 40 keys x {frames} frames: {naive:.2f} s; "
+      f"x 14,400 frames at that rate (a lower bound): {naive * 14400 / frames:.0f} s")

@@ -1,0 +1,51 @@
+"""Generate and Clear: text to keys on an object's shape keys (and its children's, so that the
+bundled head's teeth and tongue move with it)."""
+import bpy
+
+from .. import native
+from ..logic import keyplan, mapping
+from . import animation
+
+
+def animated_objects(obj):
+    """The object and its mesh children that have shape keys."""
+    objects = [o for o in (obj, *obj.children) if o.type == "MESH" and o.data.shape_keys is not None]
+    if not objects:
+        raise mapping.MappingError(f"'{obj.name}' has no shape keys for RoVis to animate; add the RoVis head or a rig with visemes")
+    return objects
+
+
+def generate(obj, text, *, rate=1.0, syllables_per_second=0.0, model="paper", emotion_intensity=1.0, blinks=True, seed=1,
+             fps=None, frame_start=None, density="bezier", tolerance=0.01, preset=None, on_missing="error"):
+    """Animates `obj` saying `text`. Everything is worked out first; Blender data changes only
+    when it all succeeded. Raises the core's InputError (with line:column) for bad text,
+    MappingError for a rig that lacks keys, ValueError for bad settings. Returns a summary."""
+    core = native.require_core()
+    scene = bpy.context.scene
+    settings = keyplan.Settings(fps=fps or scene.render.fps / scene.render.fps_base,
+                                frame_start=scene.frame_start if frame_start is None else frame_start,
+                                density=density, tolerance=tolerance)
+    settings.check()
+    objects = animated_objects(obj)
+    keys_by_object = {o.name: [b.name for b in o.data.shape_keys.key_blocks[1:]] for o in objects}
+    presets = mapping.load_presets()
+    preset_id = preset or mapping.detect_preset(keys_by_object, presets)
+    if preset_id not in presets:
+        raise mapping.MappingError(f"no mapping preset fits the shape keys of '{obj.name}'"
+                                   if preset is None else f"unknown preset '{preset}'; use one of {', '.join(presets)}")
+    tracks = core.animate(text, rate=rate, syllables_per_second=syllables_per_second, model=model,
+                          emotion_intensity=emotion_intensity, blinks=blinks, seed=seed)
+    mapped = mapping.resolve(presets[preset_id], tracks.channels, keys_by_object, on_missing)
+    plans = keyplan.plan_curves(tracks, mapped, settings)
+    for o in objects:
+        animation.write_curves(o, [p for p in plans if p.object == o.name])
+    result = keyplan.summary(tracks, mapped, plans, settings)
+    scene.frame_end = max(scene.frame_end, int(result["frame_end"]))
+    return result
+
+
+def clear(obj):
+    """Removes RoVis's animation from `obj` (and its children); the user's stays."""
+    for o in (obj, *obj.children):
+        if o.type == "MESH":
+            animation.remove_curves(o)

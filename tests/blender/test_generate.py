@@ -1,0 +1,193 @@
+"""Generate and Clear inside Blender: the evaluated mesh follows the core's weights through
+eq. 4, the user's animation survives, errors leave nothing behind."""
+import importlib
+import os
+
+import bpy
+import numpy as np
+import pytest
+
+ARKIT_KEYS = ["jawOpen", "mouthClose", "mouthFunnel", "mouthPucker", "mouthPressLeft", "mouthPressRight",
+              "mouthStretchLeft", "mouthStretchRight", "mouthSmileLeft", "mouthSmileRight", "mouthRollLower",
+              "mouthUpperUpLeft", "mouthUpperUpRight", "mouthLowerDownLeft", "mouthLowerDownRight",
+              "mouthFrownLeft", "mouthFrownRight", "browInnerUp", "browDownLeft", "browDownRight",
+              "browOuterUpLeft", "browOuterUpRight", "eyeBlinkLeft", "eyeBlinkRight", "eyeWideLeft", "eyeWideRight",
+              "cheekSquintLeft", "cheekSquintRight", "noseSneerLeft", "noseSneerRight", "tongueOut"]
+
+
+@pytest.fixture
+def core(addon):
+    return addon.native.require_core()
+
+
+@pytest.fixture
+def head(api):
+    bpy.ops.wm.read_homefile(use_empty=True)
+    bpy.context.scene.render.fps = 24
+    bpy.context.scene.frame_start = 1
+    return api.add_head()
+
+
+def arkit_mesh(names=ARKIT_KEYS):
+    """A small grid whose every key moves its vertices its own way, so that mixes are visible."""
+    bpy.ops.mesh.primitive_grid_add(x_subdivisions=6, y_subdivisions=6)
+    obj = bpy.context.active_object
+    obj.shape_key_add(name="Basis")
+    rng = np.random.default_rng(7)
+    for name in names:
+        block = obj.shape_key_add(name=name, from_mix=False)
+        co = np.empty(len(obj.data.vertices) * 3, dtype=np.float32)
+        block.data.foreach_get("co", co)
+        block.data.foreach_set("co", co + rng.normal(0, 0.05, co.size).astype(np.float32))
+        block.value = 0.0
+    return obj
+
+
+def key_positions(obj):
+    out = {}
+    for block in obj.data.shape_keys.key_blocks:
+        co = np.empty(len(obj.data.vertices) * 3, dtype=np.float32)
+        block.data.foreach_get("co", co)
+        out[block.name] = co.reshape(-1, 3).astype(np.float64)
+    return out
+
+
+def equation_4(obj, weights):
+    keys = key_positions(obj)
+    basis = keys["Basis"]
+    return basis + sum(w * (keys[name] - basis) for name, w in weights.items())
+
+
+TEXT = "<vesel> Mama are mere? <vesel>"
+
+
+def test_generate_on_the_head_follows_the_core_through_equation_4(head, api, core, evaluated):
+    summary = api.generate(head, TEXT, density="frames")
+    assert summary["preset"] == "bundled_head" and summary["keys"] > 0 and not summary["diagnostics"]
+    samples = core.animate(TEXT).sample(24.0)
+    channels = core.animate(TEXT).channels
+    names = {b.name for b in head.data.shape_keys.key_blocks}
+    for frame in (6, 14, 25, 40):
+        bpy.context.scene.frame_set(frame)
+        row = samples[frame - 1]
+        weights = {c: float(row[i]) for i, c in enumerate(channels) if c in names}
+        assert np.abs(evaluated(head) - equation_4(head, weights)).max() < 1e-5, frame
+
+
+def test_sparse_bezier_keys_stay_within_the_tolerance(head, api, core):
+    api.generate(head, TEXT)  # the default: a few editable Bezier keys
+    tracks = core.animate(TEXT)
+    fcurves = {fc.data_path: fc for fc in _rovis_fcurves(head)}
+    fine = tracks.sample(240.0)
+    worst = 0.0
+    for i, channel in enumerate(tracks.channels):
+        fcurve = fcurves.get(f'key_blocks["{channel}"].value')
+        if fcurve is None:
+            continue
+        assert len(fcurve.keyframe_points) < 0.5 * len(fine), "sparse keys"
+        for k in range(0, len(fine), 7):
+            worst = max(worst, abs(fcurve.evaluate(1 + k / 10.0) - fine[k, i]))
+    assert worst <= 0.0101
+
+
+def _rovis_fcurves(obj):
+    action = bpy.data.actions[f"RoVis: {obj.name}"]
+    if "fcurves" in action.bl_rna.properties:
+        return list(action.fcurves)
+    return [fc for layer in action.layers for strip in layer.strips for bag in strip.channelbags for fc in bag.fcurves]
+
+
+def test_generate_on_an_arkit_rig_mixes_its_keys(api, core, evaluated):
+    bpy.ops.wm.read_homefile(use_empty=True)
+    bpy.context.scene.render.fps = 24
+    obj = arkit_mesh()
+    summary = api.generate(obj, "Ce mai faci?", density="frames")
+    assert summary["preset"] == "arkit"
+    presets = importlib.import_module(api.__name__.rsplit(".", 1)[0] + ".logic.mapping").load_presets()
+    tracks = core.animate("Ce mai faci?")
+    samples = tracks.sample(24.0)
+    bpy.context.scene.frame_set(12)
+    weights = {}
+    for channel, targets in presets["arkit"].channels.items():
+        if channel in tracks.channels:
+            for key, w in targets.items():
+                weights[key] = weights.get(key, 0.0) + w * float(samples[11, tracks.channels.index(channel)])
+    weights = {k: min(1.0, max(0.0, v)) for k, v in weights.items()}
+    assert np.abs(evaluated(obj) - equation_4(obj, weights)).max() < 1e-5
+
+
+def test_a_rig_missing_keys_gets_an_error_that_lists_them_or_a_skip(api):
+    bpy.ops.wm.read_homefile(use_empty=True)
+    obj = arkit_mesh([k for k in ARKIT_KEYS if k not in ("mouthPucker", "mouthFunnel")])
+    with pytest.raises(ValueError, match="mouthFunnel, mouthPucker"):
+        api.generate(obj, "Bună ziua!", preset="arkit")
+    assert "RoVis: " + obj.name not in bpy.data.actions, "nothing half-written"
+    summary = api.generate(obj, "Bună ziua!", preset="arkit", on_missing="skip")
+    assert summary["skipped"] == ["mouthFunnel", "mouthPucker"]
+
+
+def test_the_users_animation_survives_generate_twice(head, api):
+    key = head.data.shape_keys
+    head.shape_key_add(name="user.smirk", from_mix=False)
+    # The user's own action on the shape keys: a hand key on a RoVis channel and one on their own key.
+    key.key_blocks["viseme.a"].value = 0.3
+    key.key_blocks["viseme.a"].keyframe_insert("value", frame=7)
+    key.key_blocks["user.smirk"].value = 0.6
+    key.key_blocks["user.smirk"].keyframe_insert("value", frame=9)
+    user_action = key.animation_data.action
+    # And an action on another ID.
+    bpy.ops.mesh.primitive_cube_add()
+    cube = bpy.context.active_object
+    cube.keyframe_insert("location", frame=1)
+    cube_action = cube.animation_data.action
+    for _ in range(2):
+        api.generate(head, TEXT)
+    assert key.animation_data.action == user_action, "the user's action stays active"
+    assert "RoVis" in key.animation_data.nla_tracks, "RoVis plays beneath it"
+    assert cube.animation_data.action == cube_action
+    bpy.context.scene.frame_set(9)
+    assert key.key_blocks["user.smirk"].value == pytest.approx(0.6)
+    bpy.context.scene.frame_set(7)
+    assert key.key_blocks["viseme.a"].value == pytest.approx(0.3), "the hand key wins over RoVis's"
+    api.clear(head)
+    assert key.animation_data.action == user_action and "RoVis" not in key.animation_data.nla_tracks
+    assert f"RoVis: {head.name}" not in bpy.data.actions
+
+
+def test_generating_again_replaces_only_rovis_curves(head, api):
+    first = api.generate(head, TEXT)
+    count = len(_rovis_fcurves(head))
+    second = api.generate(head, TEXT)
+    assert len(_rovis_fcurves(head)) == count and first["keys"] == second["keys"]
+    api.generate(head, "mama")
+    assert len(bpy.data.actions) == len({a.name for a in bpy.data.actions}), "no duplicate actions"
+
+
+def test_bad_text_cancels_with_the_position_and_writes_nothing(head, api):
+    bpy.context.view_layer.objects.active = head
+    with pytest.raises(RuntimeError, match="1:1"):
+        bpy.ops.rovis.generate(text="<vesel ziua")
+    assert f"RoVis: {head.name}" not in bpy.data.actions
+    with pytest.raises(ValueError, match="1:1"):
+        api.generate(head, "<vesel ziua")
+
+
+def test_the_operator_generates_with_undo_support(head):
+    # Undo itself needs a window (ed.undo's poll fails in background mode): the GUI test's job.
+    bpy.context.view_layer.objects.active = head
+    assert "UNDO" in bpy.types.ROVIS_OT_generate.bl_options
+    assert bpy.ops.rovis.generate(text="Bună ziua!") == {"FINISHED"}
+    assert f"RoVis: {head.name}" in bpy.data.actions
+    assert bpy.ops.rovis.clear() == {"FINISHED"}
+    assert f"RoVis: {head.name}" not in bpy.data.actions
+
+
+def test_save_reload_and_generate_again(head, api, tmp_path):
+    api.generate(head, TEXT)
+    path = os.path.join(str(tmp_path), "scene.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=path)
+    bpy.ops.wm.open_mainfile(filepath=path)
+    reloaded = bpy.data.objects["RoVis Head"]
+    summary = api.generate(reloaded, "Ce mai faci?")
+    assert summary["keys"] > 0
+    assert len([a for a in bpy.data.actions if a.name.startswith("RoVis: RoVis Head")]) == len(api.head_parts(reloaded)) - 1
