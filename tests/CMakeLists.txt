@@ -63,6 +63,16 @@ if(ROVIS_BLENDER)
   rovis_blender_lane(blender TIMEOUT 300 COMMAND ${Python_EXECUTABLE}
     "${CMAKE_CURRENT_SOURCE_DIR}/blender/run_lane.py" --blender "${ROVIS_BLENDER}"
     --zip "${ROVIS_ADDON_ZIP}" --install addon)
+  # The panel in a real window: Xvfb gives Blender a display.
+  find_program(ROVIS_XVFB_RUN xvfb-run)
+  if(ROVIS_XVFB_RUN)
+    add_test(NAME blender.gui-smoke COMMAND ${ROVIS_XVFB_RUN} -a -s "-screen 0 1280x1024x24"
+      "${ROVIS_BLENDER}" --factory-startup --python "${CMAKE_CURRENT_SOURCE_DIR}/blender/gui_smoke.py" --
+      --zip "${ROVIS_ADDON_ZIP}" --out "${CMAKE_CURRENT_BINARY_DIR}/gui")
+    set_tests_properties(blender.gui-smoke PROPERTIES LABELS blender TIMEOUT 300 RUN_SERIAL TRUE
+      PASS_REGULAR_EXPRESSION "gui_smoke: panel drawn"
+      ENVIRONMENT "BLENDER_USER_SCRIPTS=${CMAKE_CURRENT_BINARY_DIR}/gui/scripts;BLENDER_USER_CONFIG=${CMAKE_CURRENT_BINARY_DIR}/gui/config")
+  endif()
 else()
   message(WARNING "blender not found: the blender lane is not registered (run scripts/bootstrap)")
 endif()

@@ -16,24 +16,38 @@ def register():
     # Imported here so that the bpy-free parts (logic, native) import without Blender.
     import bpy
 
-    from . import operators
+    from . import operators, properties, translations, ui
+    from .adapters import caption
 
-    for cls in operators.classes:
+    properties.register()
+    for cls in (*operators.classes, *ui.classes):
         bpy.utils.register_class(cls)
     for name, prop in operators.properties.items():
         setattr(bpy.types.Object, name, prop)
     for menu, draw in operators.menus:
         menu.append(draw)
+    caption.register()
+    playback = getattr(bpy.app.handlers, "animation_playback_post", None)
+    if playback is not None and operators.restore_speed not in playback:
+        playback.append(operators.restore_speed)
+    translations.register(__name__)
 
 
 def unregister():
     import bpy
 
-    from . import operators
+    from . import operators, properties, translations, ui
+    from .adapters import caption
 
+    translations.unregister(__name__)
+    playback = getattr(bpy.app.handlers, "animation_playback_post", None)
+    if playback is not None and operators.restore_speed in playback:
+        playback.remove(operators.restore_speed)
+    caption.unregister()
     for menu, draw in operators.menus:
         menu.remove(draw)
     for name in operators.properties:
         delattr(bpy.types.Object, name)
-    for cls in reversed(operators.classes):
+    for cls in reversed((*operators.classes, *ui.classes)):
         bpy.utils.unregister_class(cls)
+    properties.unregister()

@@ -56,13 +56,8 @@ class ROVIS_OT_generate(bpy.types.Operator):
     bl_label = "Generate"
     bl_options = {"REGISTER", "UNDO"}
 
-    text: bpy.props.StringProperty(name="Text", default="Bună ziua!")
-    rate: bpy.props.FloatProperty(name="Speech rate", default=1.0, min=0.1, max=4.0)
-    density: bpy.props.EnumProperty(name="Keys", items=(
-        ("bezier", "Sparse Bezier", "A few editable keys per sound"),
-        ("frames", "Every frame", "A key on every frame")), default="bezier")
-    skip_missing: bpy.props.BoolProperty(name="Skip missing keys", default=False,
-                                         description="Warn about shape keys the rig lacks instead of stopping")
+    text: bpy.props.StringProperty(name="Text", default="", options={"SKIP_SAVE"},
+                                   description="The text to say; empty takes the panel's")
 
     @classmethod
     def poll(cls, context):
@@ -71,11 +66,22 @@ class ROVIS_OT_generate(bpy.types.Operator):
     def execute(self, context):
         from .adapters import generate
 
+        settings = context.scene.rovis
+        text = self.text or settings.spoken_text()
         try:
-            result = generate.generate(context.active_object, self.text, rate=self.rate, density=self.density,
-                                       on_missing="skip" if self.skip_missing else "error")
+            result = generate.generate(
+                context.active_object, text, rate=settings.rate, model=settings.model,
+                emotion_intensity=settings.emotion_intensity, blinks=settings.blinks, seed=settings.seed,
+                frame_start=settings.frame_start, density=settings.density,
+                preset=None if settings.preset == "AUTO" else settings.preset,
+                on_missing="skip" if settings.skip_missing else "error",
+                caption_mode="NONE" if settings.hide_text else settings.caption)
         except (ValueError, RuntimeError) as error:  # InputError and MappingError are ValueErrors
-            self.report({"ERROR"}, str(error))
+            message = str(error)
+            if settings.hide_text and not self.text and hasattr(error, "line"):
+                # The message quotes the text; hidden, only the place may show.
+                message = f"{error.line}:{error.column}: the hidden text cannot be read there"
+            self.report({"ERROR"}, message)
             return {"CANCELLED"}
         for warning in result["diagnostics"]:
             self.report({"WARNING"}, warning)
@@ -84,6 +90,36 @@ class ROVIS_OT_generate(bpy.types.Operator):
         self.report({"INFO"}, f"RoVis: {result['keys']} keys on {result['curves']} shape keys, "
                               f"frames {result['frame_start']}-{result['frame_end']:.0f}")
         return {"FINISHED"}
+
+
+class ROVIS_OT_preview(bpy.types.Operator):
+    """Play the animation from its start, at full, half or quarter speed"""
+
+    bl_idname = "rovis.preview"
+    bl_label = "Preview"
+
+    speed: bpy.props.FloatProperty(name="Speed", default=1.0, min=0.05, max=1.0)
+
+    def execute(self, context):
+        scene = context.scene
+        screen = context.screen
+        if screen is not None and screen.is_animation_playing:
+            bpy.ops.screen.animation_cancel(restore_frame=False)
+        # Slower playback by a longer frame: fps_base, put back when playback stops.
+        scene["rovis_fps_base"] = scene.get("rovis_fps_base", scene.render.fps_base)
+        scene.render.fps_base = scene["rovis_fps_base"] / self.speed
+        scene.frame_set(scene.rovis.frame_start)
+        if screen is not None:
+            bpy.ops.screen.animation_play()
+        return {"FINISHED"}
+
+
+@bpy.app.handlers.persistent
+def restore_speed(scene, *args):
+    base = scene.get("rovis_fps_base")
+    if base is not None:
+        scene.render.fps_base = base
+        del scene["rovis_fps_base"]
 
 
 class ROVIS_OT_clear(bpy.types.Operator):
@@ -132,5 +168,5 @@ properties = {
         default=False, update=_update_cutaway),
 }
 
-classes = (ROVIS_OT_describe_text, ROVIS_OT_add_head, ROVIS_OT_generate, ROVIS_OT_clear)
+classes = (ROVIS_OT_describe_text, ROVIS_OT_add_head, ROVIS_OT_generate, ROVIS_OT_clear, ROVIS_OT_preview)
 menus = ((bpy.types.VIEW3D_MT_mesh_add, draw_add_menu),)

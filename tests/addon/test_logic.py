@@ -117,3 +117,16 @@ def test_key_plan_scales_single_channels_and_samples_mixes():
     assert np.allclose(close.values, 0.6 * rows[:, 1]) and np.allclose(close.frames, 10 + 24 * rows[:, 0])
     with pytest.raises(ValueError, match="density"):
         logic.keyplan.plan_curves(tracks, mapping, logic.keyplan.Settings(fps=24, density="sparse"))
+
+
+def test_captions_follow_the_words_as_written_or_the_syllables():
+    text = "<vesel> Bună ziua! <vesel>"
+    tracks = rovis.animate(text)
+    words = logic.caption.caption_timeline(tracks, text, "WORD")
+    assert [w[2] for w in words] == ["Bună", "ziua"]
+    syllables = logic.caption.caption_timeline(tracks, text, "SYLLABLE")
+    assert [s[2] for s in syllables] == ["bu", "nă", "zi", "ua"]
+    middle = 0.5 * (syllables[2][0] + syllables[2][1])
+    assert logic.caption.caption_at(syllables, middle) == "zi"
+    assert logic.caption.caption_at(words, -1.0) == "" and logic.caption.caption_at(words, 1e6) == ""
+    assert logic.caption.caption_timeline(tracks, text, "NONE") == []

@@ -191,3 +191,31 @@ def test_save_reload_and_generate_again(head, api, tmp_path):
     summary = api.generate(reloaded, "Ce mai faci?")
     assert summary["keys"] > 0
     assert len([a for a in bpy.data.actions if a.name.startswith("RoVis: RoVis Head")]) == len(api.head_parts(reloaded)) - 1
+
+
+def test_hidden_text_is_never_shown_not_even_in_an_error(head):
+    settings = bpy.context.scene.rovis
+    settings.hide_text, settings.secret, settings.caption = True, "mămăligă", "WORD"
+    bpy.context.view_layer.objects.active = head
+    assert bpy.ops.rovis.generate() == {"FINISHED"}
+    caption = bpy.data.objects.get("RoVis Caption")
+    assert caption is None or caption.data.body == "", "no caption for a hidden word"
+    settings.secret = "<vesel mămăligă"
+    with pytest.raises(RuntimeError) as error:
+        bpy.ops.rovis.generate()
+    assert "1:1" in str(error.value) and "mămăligă" not in str(error.value)
+    settings.hide_text = False
+
+
+def test_word_captions_follow_the_frame(head):
+    settings = bpy.context.scene.rovis
+    settings.text, settings.caption = "Bună ziua!", "WORD"
+    bpy.context.view_layer.objects.active = head
+    assert bpy.ops.rovis.generate() == {"FINISHED"}
+    caption = bpy.data.objects["RoVis Caption"]
+    seen = set()
+    for frame in range(1, 40):
+        bpy.context.scene.frame_set(frame)
+        seen.add(caption.data.body)
+    assert {"Bună", "ziua"} <= seen
+    settings.caption = "NONE"

@@ -3,8 +3,9 @@ bundled head's teeth and tongue move with it)."""
 import bpy
 
 from .. import native
-from ..logic import keyplan, mapping
+from ..logic import caption, keyplan, mapping
 from . import animation
+from . import caption as caption_object
 
 
 def animated_objects(obj):
@@ -16,7 +17,8 @@ def animated_objects(obj):
 
 
 def generate(obj, text, *, rate=1.0, syllables_per_second=0.0, model="paper", emotion_intensity=1.0, blinks=True, seed=1,
-             fps=None, frame_start=None, density="bezier", tolerance=0.01, preset=None, on_missing="error"):
+             fps=None, frame_start=None, density="bezier", tolerance=0.01, preset=None, on_missing="error",
+             caption_mode="NONE"):
     """Animates `obj` saying `text`. Everything is worked out first; Blender data changes only
     when it all succeeded. Raises the core's InputError (with line:column) for bad text,
     MappingError for a rig that lacks keys, ValueError for bad settings. Returns a summary."""
@@ -37,8 +39,16 @@ def generate(obj, text, *, rate=1.0, syllables_per_second=0.0, model="paper", em
                           emotion_intensity=emotion_intensity, blinks=blinks, seed=seed)
     mapped = mapping.resolve(presets[preset_id], tracks.channels, keys_by_object, on_missing)
     plans = keyplan.plan_curves(tracks, mapped, settings)
-    for o in objects:
-        animation.write_curves(o, [p for p in plans if p.object == o.name])
+    captions = caption.caption_timeline(tracks, text, caption_mode)
+    window_manager = bpy.context.window_manager
+    window_manager.progress_begin(0, len(objects))
+    try:
+        for step, o in enumerate(objects):
+            animation.write_curves(o, [p for p in plans if p.object == o.name])
+            window_manager.progress_update(step + 1)
+    finally:
+        window_manager.progress_end()
+    caption_object.set_caption(scene, captions, settings.frame_start, settings.fps, anchor=obj)
     result = keyplan.summary(tracks, mapped, plans, settings)
     scene.frame_end = max(scene.frame_end, int(result["frame_end"]))
     return result

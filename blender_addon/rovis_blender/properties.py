@@ -1,0 +1,66 @@
+"""The panel's settings, kept per scene (so they save with the .blend and undo)."""
+import bpy
+
+from .logic import mapping
+
+
+# Blender keeps only pointers to a dynamic enum's strings: build the list once and hold it.
+_PRESET_ITEMS = [("AUTO", "Detect", "Pick the preset from the object's shape-key names")] + [
+    (pid, preset.name, f"Map RoVis's channels onto {preset.name} shape keys")
+    for pid, preset in mapping.load_presets().items()]
+
+
+def _preset_items(self, context):
+    return _PRESET_ITEMS
+
+
+class RoVisSettings(bpy.types.PropertyGroup):
+    text: bpy.props.StringProperty(name="Text", default="<vesel> Bună ziua! Ce mai faci? <vesel>",
+                                   description="Romanian text, with emotion tags like <vesel> ... <vesel>")
+    secret: bpy.props.StringProperty(name="Hidden text", subtype="PASSWORD",
+                                     description="The word to lip-read: never shown on screen or in the caption")
+    hide_text: bpy.props.BoolProperty(name="Hide the text", default=False,
+                                      description="Lip-reading practice: the text is typed hidden and no caption shows it")
+    text_block: bpy.props.PointerProperty(name="Dialogue", type=bpy.types.Text,
+                                          description="A Text datablock for long dialogue (used when set)")
+    rate: bpy.props.FloatProperty(name="Speech rate", default=1.0, min=0.1, max=4.0,
+                                  description="1 is the Romanian default (about 5 syllables a second)")
+    frame_start: bpy.props.IntProperty(name="Start frame", default=1)
+    emotion_intensity: bpy.props.FloatProperty(name="Emotion", default=1.0, min=0.0, max=1.0, subtype="FACTOR")
+    blinks: bpy.props.BoolProperty(name="Blinks", default=True)
+    seed: bpy.props.IntProperty(name="Seed", default=1, min=0, description="The same seed gives the same blinks")
+    model: bpy.props.EnumProperty(name="Model", items=(
+        ("paper", "RoVis", "The paper's dominance curves with Romanian context rules"),
+        ("cohen-massaro", "Cohen-Massaro", "Cohen and Massaro's exponential dominance, for comparison")))
+    density: bpy.props.EnumProperty(name="Keys", items=(
+        ("bezier", "Sparse Bezier", "A few editable keys per sound"),
+        ("frames", "Every frame", "A key on every frame")))
+    preset: bpy.props.EnumProperty(name="Mapping", items=_preset_items)
+    skip_missing: bpy.props.BoolProperty(name="Skip missing keys", default=False,
+                                         description="Warn about shape keys the rig lacks instead of stopping")
+    caption: bpy.props.EnumProperty(name="Caption", items=(
+        ("NONE", "None", "No caption"),
+        ("WORD", "Word", "The word being said, as a text object"),
+        ("SYLLABLE", "Syllable", "The syllable being said, as a text object")))
+
+    def spoken_text(self):
+        if self.hide_text:
+            return self.secret
+        if self.text_block is not None:
+            return self.text_block.as_string()
+        return self.text
+
+
+classes = (RoVisSettings,)
+
+
+def register():
+    for cls in classes:
+        bpy.utils.register_class(cls)
+    bpy.types.Scene.rovis = bpy.props.PointerProperty(type=RoVisSettings)
+
+
+def unregister():
+    del bpy.types.Scene.rovis
+    for cls in reversed(classes):
+        bpy.utils.unregister_class(cls)

@@ -1,0 +1,111 @@
+"""The add-on in a real Blender window (under Xvfb): install the zip, open the RoVis tab, draw
+the panel, Add the head and Generate from the panel's operators, undo it, take a screenshot.
+
+    xvfb-run -a -s "-screen 0 1280x1024x24" blender --factory-startup --python tests/blender/gui_smoke.py -- --zip Z --out DIR
+
+Exits 0 only when every check passed; any failure prints why and exits 1.
+"""
+import argparse
+import os
+import sys
+import traceback
+
+import bpy
+
+ADDON = "rovis_blender"
+
+
+def args():
+    parser = argparse.ArgumentParser(prog="gui_smoke.py")
+    parser.add_argument("--zip", required=True)
+    parser.add_argument("--out", required=True)
+    return parser.parse_args(sys.argv[sys.argv.index("--") + 1:])
+
+
+def finish(code, message):
+    print(f"gui_smoke: {message}", flush=True)
+    os._exit(code)
+
+
+def view3d(window):
+    for area in window.screen.areas:
+        if area.type == "VIEW_3D":
+            region = next(r for r in area.regions if r.type == "UI")
+            return area, region
+    raise RuntimeError("no 3D View in the startup file")
+
+
+def run():
+    options = args()
+    os.makedirs(options.out, exist_ok=True)
+    if bpy.ops.preferences.addon_install(filepath=options.zip, overwrite=True) != {"FINISHED"}:
+        raise RuntimeError("addon_install failed")
+    import addon_utils
+
+    addon_utils.enable(ADDON, default_set=True, handle_error=lambda e: (_ for _ in ()).throw(e))
+    window = bpy.context.window_manager.windows[0]
+    bpy.context.preferences.view.show_splash = False
+    area, region = view3d(window)
+    area.spaces.active.show_region_ui = True
+
+    # Record what drawing the panel did: an exception inside draw() only prints otherwise.
+    panel = bpy.types.VIEW3D_PT_rovis
+    drawn, errors = [], []
+    original = panel.draw
+
+    def checked_draw(self, context):
+        try:
+            original(self, context)
+            drawn.append(True)
+        except Exception:  # noqa: BLE001 - reported below
+            errors.append(traceback.format_exc())
+
+    panel.draw = checked_draw
+    with bpy.context.temp_override(window=window, area=area, region=region):
+        bpy.ops.wm.redraw_timer(type="DRAW_WIN_SWAP", iterations=1)
+        if "active_panel_category" in region.bl_rna.properties:  # 4.x: open the RoVis tab
+            region.active_panel_category = "RoVis"
+        else:  # 3.x cannot switch tabs from Python: show the same panel as a popover
+            bpy.ops.wm.call_panel(name=panel.bl_idname, keep_open=True)
+        bpy.ops.wm.redraw_timer(type="DRAW_WIN_SWAP", iterations=2)
+    if errors:
+        raise RuntimeError("the panel failed to draw:\n" + errors[0])
+    if not drawn:
+        raise RuntimeError("the RoVis panel was not drawn in the sidebar")
+
+    with bpy.context.temp_override(window=window, area=area, region=area.regions[-1]):
+        if bpy.ops.rovis.add_head() != {"FINISHED"}:
+            raise RuntimeError("Add RoVis Head failed")
+        head = bpy.context.view_layer.objects.active
+        bpy.context.scene.rovis.text = "<vesel> Bună ziua! Ce mai faci? <vesel>"
+        bpy.context.scene.rovis.caption = "WORD"
+        bpy.ops.ed.undo_push(message="before Generate")
+        if bpy.ops.rovis.generate() != {"FINISHED"}:
+            raise RuntimeError("Generate from the panel's operator failed")
+        if f"RoVis: {head.name}" not in bpy.data.actions:
+            raise RuntimeError("Generate wrote no action")
+        bpy.context.scene.frame_set(20)
+        bpy.ops.view3d.view_selected()
+        bpy.ops.wm.redraw_timer(type="DRAW_WIN_SWAP", iterations=2)
+        shot = os.path.join(options.out, "rovis_panel.png")
+        bpy.ops.screen.screenshot(filepath=shot)
+        if not os.path.isfile(shot):
+            raise RuntimeError("no screenshot written")
+        bpy.ops.ed.undo()
+        if "RoVis: RoVis Head" in bpy.data.actions:
+            raise RuntimeError("undo did not take Generate back")
+    if errors:
+        raise RuntimeError("the panel failed to draw after Generate:\n" + errors[0])
+    return shot
+
+
+def start():
+    try:
+        shot = run()
+    except Exception:  # noqa: BLE001 - every failure must end the process non-zero
+        traceback.print_exc()
+        finish(1, "FAILED")
+    finish(0, f"panel drawn, Generate and undo worked, screenshot {shot}")
+
+
+bpy.app.timers.register(start, first_interval=1.0)
