@@ -8,6 +8,7 @@
 
 #include "declare.hpp"
 #include "rovis/deform/blendshape.hpp"
+#include "rovis/deform/emotion_mask.hpp"
 #include "rovis/deform/head.hpp"
 
 namespace py = pybind11;
@@ -83,6 +84,33 @@ void declare_deform(py::module_& m) {
       },
       py::arg("basis"), py::arg("targets"), py::arg("weights"),
       "Eq. 4: basis + sum_k weights[k] * (targets[k] - basis). basis (n, 3), targets (k, n, 3), weights (k,).");
+
+  m.def(
+      "emotion_mask",
+      [](FloatArray positions, FloatArray target, py::array_t<std::uint32_t, py::array::c_style | py::array::forcecast> face_sizes,
+         py::array_t<std::uint32_t, py::array::c_style | py::array::forcecast> face_vertices, FloatArray seed,
+         float grow_threshold, int falloff_rings) {
+        require_shape(positions, "positions", {-1, 3});
+        require_shape(target, "target", {positions.shape(0), 3});
+        require_shape(seed, "seed", {positions.shape(0)});
+        const auto n = static_cast<std::size_t>(positions.shape(0));
+        std::vector<float> weights;
+        {
+          py::gil_scoped_release release;
+          weights = emotion_mask({reinterpret_cast<const glm::vec3*>(positions.data()), n},
+                                 {reinterpret_cast<const glm::vec3*>(target.data()), n},
+                                 {face_sizes.data(), static_cast<std::size_t>(face_sizes.size())},
+                                 {face_vertices.data(), static_cast<std::size_t>(face_vertices.size())},
+                                 {seed.data(), n}, EmotionMaskSettings{grow_threshold, falloff_rings});
+        }
+        FloatArray out(static_cast<py::ssize_t>(n));
+        std::copy(weights.begin(), weights.end(), out.mutable_data());
+        return out;
+      },
+      py::arg("positions"), py::arg("target"), py::arg("face_sizes"), py::arg("face_vertices"), py::arg("seed"),
+      py::arg("grow_threshold") = 0.25f, py::arg("falloff_rings") = 3,
+      "A mask for an emotion's shape key (the paper's ref. [19]): the seed selection (weights > 0.5) grown where "
+      "target moves at least grow_threshold of the selection's largest move, faded over falloff_rings rings.");
 
   m.def(
       "build_head",

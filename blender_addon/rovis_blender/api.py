@@ -8,6 +8,6 @@
     rovis.clear(head)
 """
 from .adapters.generate import clear, generate
-from .adapters.head import add_head, head_parts, set_cutaway, set_transparency
+from .adapters.head import add_head, head_parts, set_cutaway, set_emotion_masks, set_transparency
 
-__all__ = ["add_head", "clear", "generate", "head_parts", "set_cutaway", "set_transparency"]
+__all__ = ["add_head", "clear", "generate", "head_parts", "set_cutaway", "set_emotion_masks", "set_transparency"]

@@ -52,10 +52,25 @@ def key_positions(obj):
     return out
 
 
+def mask(obj, block):
+    """A key's vertex-group mask as a weight per vertex (1 without one)."""
+    weights = np.ones(len(obj.data.vertices))
+    if block.vertex_group:
+        weights[:] = 0.0
+        group = obj.vertex_groups[block.vertex_group].index
+        for v in obj.data.vertices:
+            for g in v.groups:
+                if g.group == group:
+                    weights[v.index] = g.weight
+    return weights[:, None]
+
+
 def equation_4(obj, weights):
+    """Eq. 4 with each key's mask: basis + sum of w * mask * (key - basis)."""
     keys = key_positions(obj)
     basis = keys["Basis"]
-    return basis + sum(w * (keys[name] - basis) for name, w in weights.items())
+    blocks = obj.data.shape_keys.key_blocks
+    return basis + sum(w * mask(obj, blocks[name]) * (keys[name] - basis) for name, w in weights.items())
 
 
 TEXT = "<vesel> Mama are mere? <vesel>"

@@ -81,3 +81,25 @@ def test_transparency_reaches_workbench_and_eevee_materials(head):
     assert bpy.data.materials["RoVis tongue"].diffuse_color[3] == 1.0, "the tongue stays opaque"
     head.rovis_transparency = 0.0
     assert skin.diffuse_color[3] == 1.0
+
+
+def test_emotion_masks_keep_the_lips_speaking_while_the_brows_follow(head, evaluated):
+    keys = head.data.shape_keys.key_blocks
+    assert keys["emotion.surprins"].vertex_group == "rovis.mask.emotion.surprins"
+    lips = ("landmark.upper_lip_contact", "landmark.lower_lip_contact", "landmark.upper_lip", "landmark.lower_lip")
+
+    def pose(**weights):
+        for block in keys[1:]:
+            block.value = weights.get(block.name.replace(".", "_"), 0.0)
+        return evaluated(head)
+
+    speech = pose(viseme_a=1.0)
+    rest = pose()
+    for emotion in ("vesel", "trist", "furios", "dezgustat", "speriat", "surprins"):
+        both = pose(viseme_a=1.0, **{f"emotion_{emotion}": 1.0})
+        alone = pose(**{f"emotion_{emotion}": 1.0})
+        for name in lips:
+            drift = np.linalg.norm(landmark(head, name, both) - landmark(head, name, speech))
+            assert drift < 0.0005, f"{emotion} moves {name} by {drift * 1000:.2f} mm during speech"
+        brow = np.linalg.norm(landmark(head, "landmark.brow.L", alone) - landmark(head, "landmark.brow.L", rest))
+        assert brow > 0.001, f"{emotion} moves the brow"

@@ -264,3 +264,39 @@ TEST(HeadGeometry, TheSectionFollowsTheHeadsKeys) {
 
 }  // namespace
 }  // namespace rovis
+
+#include "rovis/deform/emotion_mask.hpp"
+
+namespace rovis {
+namespace {
+
+// A strip of quads 1 wide and 12 long, vertex rows 0..12 (two vertices a row).
+struct Strip {
+  std::vector<glm::vec3> positions;
+  std::vector<std::uint32_t> sizes, corners;
+  Strip() {
+    for (int r = 0; r <= 12; ++r) positions.push_back({0.0f, 0.0f, float(r)}), positions.push_back({1.0f, 0.0f, float(r)});
+    for (std::uint32_t r = 0; r < 12; ++r) sizes.push_back(4), corners.insert(corners.end(), {2 * r, 2 * r + 1, 2 * r + 3, 2 * r + 2});
+  }
+};
+
+TEST(EmotionMask, GrowsFromTheSelectionWhereTheShapeMovesAndFadesOut) {
+  const Strip s;
+  std::vector<float> seed(s.positions.size() - 2, 0.0f);
+  seed.insert(seed.end(), {1.0f, 1.0f});  // the top row is the "upper face"
+  std::vector<glm::vec3> target = s.positions;
+  for (std::size_t v = 0; v < target.size(); ++v)
+    if (s.positions[v].z >= 9.0f) target[v].z += 1.0f;  // the emotion moves rows 9..12
+  target[0].z += 1.0f;  // and one vertex far away, not connected through moving ones
+  const auto w = emotion_mask(s.positions, target, s.sizes, s.corners, seed, {0.25f, 3});
+  for (std::size_t r = 9; r <= 12; ++r) EXPECT_FLOAT_EQ(w[2 * r], 1.0f) << "row " << r << " grows in";
+  EXPECT_GT(w[2 * 8], w[2 * 7]);
+  EXPECT_GT(w[2 * 7], w[2 * 6]);
+  EXPECT_GT(w[2 * 6], 0.0f) << "three rings of falloff";
+  EXPECT_FLOAT_EQ(w[2 * 5], 0.0f);
+  EXPECT_FLOAT_EQ(w[0], 0.0f) << "a move that the selection does not reach stays unmasked";
+  EXPECT_THROW(emotion_mask(s.positions, target, s.sizes, s.corners, std::vector<float>(3, 0.0f)), Error);
+}
+
+}  // namespace
+}  // namespace rovis

@@ -72,12 +72,54 @@ def add_head(name=logic.HEAD_NAME, level=1, collection=None):
     collection = collection or bpy.context.collection
     objects = [_mesh_object(part, logic.part_object_name(name, part["name"]), collection) for part in parts]
     head = objects[0]
+    set_emotion_masks(head, part=parts[0])
     for child, part in zip(objects[1:], parts[1:]):
         child.parent = head
         if part["name"] == logic.SECTION_PART:
             child.hide_viewport = child.hide_render = True
     head["rovis_head"] = 1  # marks the bundled head for the views and the add-on
     return head
+
+
+def set_emotion_masks(obj, seed_group=logic.UPPER_FACE_GROUP, part=None, prefix="emotion."):
+    """Gives each emotion key of `obj` a mask grown from `seed_group` (the core's emotion_mask),
+    as a vertex group set on the key, so that an emotion does not pull the lips while they speak."""
+    core = native.require_core()
+    if seed_group not in obj.vertex_groups or obj.data.shape_keys is None:
+        raise ValueError(f"'{obj.name}' needs shape keys and a vertex group '{seed_group}' over the upper face")
+    n = len(obj.data.vertices)
+    if part is None:
+        positions = np.empty(n * 3, dtype=np.float32)
+        obj.data.vertices.foreach_get("co", positions)
+        positions = positions.reshape(-1, 3)
+        sizes = np.empty(len(obj.data.polygons), dtype=np.int32)
+        obj.data.polygons.foreach_get("loop_total", sizes)
+        corners = np.empty(len(obj.data.loops), dtype=np.int32)
+        obj.data.loops.foreach_get("vertex_index", corners)
+    else:
+        positions, sizes, corners = part["positions"], part["face_sizes"], part["face_vertices"]
+    seed = np.zeros(n, dtype=np.float32)
+    group = obj.vertex_groups[seed_group].index
+    for v in obj.data.vertices:
+        for g in v.groups:
+            if g.group == group:
+                seed[v.index] = g.weight
+    masked = []
+    for block in obj.data.shape_keys.key_blocks[1:]:
+        if not block.name.startswith(prefix):
+            continue
+        target = np.empty(n * 3, dtype=np.float32)
+        block.data.foreach_get("co", target)
+        weights = core.emotion_mask(positions, target.reshape(-1, 3), sizes.astype(np.uint32), corners.astype(np.uint32), seed)
+        name = logic.mask_group_name(block.name)
+        if name in obj.vertex_groups:
+            obj.vertex_groups.remove(obj.vertex_groups[name])
+        mask = obj.vertex_groups.new(name=name)
+        for weight in np.unique(weights[weights > 0]):
+            mask.add([int(v) for v in np.flatnonzero(weights == weight)], float(weight), "REPLACE")
+        block.vertex_group = name
+        masked.append(block.name)
+    return masked
 
 
 def head_parts(head):

@@ -7,6 +7,7 @@ import numpy as np
 HEAD_NAME = "RoVis Head"
 CUTAWAY_GROUP = "rovis.cutaway"
 CUTAWAY_MODIFIER = "RoVis Cut-away"
+UPPER_FACE_GROUP = "rovis.upper_face"  # where the emotions' masks start
 # The parts that transparency makes see-through: everything in front of the tongue.
 SEE_THROUGH = ("skin", "lips", "brows", "teeth", "gums", "cavity")
 
@@ -51,6 +52,11 @@ def cutaway_vertices(positions, part):
     if part == "tongue":
         return np.arange(len(positions), dtype=np.int32)
     return np.flatnonzero(np.asarray(positions)[:, 0] <= 1e-6).astype(np.int32)
+
+
+def mask_group_name(key):
+    """The vertex group that masks an emotion's key: rovis.mask.<channel>."""
+    return f"rovis.mask.{key}"
 
 
 def opacity_for(transparency):

@@ -341,6 +341,15 @@ std::vector<MeshPart> build_head(const HeadSettings& settings) {
   const head::Anatomy anatomy = head::make_anatomy();
   std::vector<head::BuiltPart> built = head::build_geometry(anatomy, settings.level);
   head::add_shape_keys(built, anatomy);
+  // The upper face, where the emotions' masks start (docs/head.md): skin above the nose's base,
+  // the lids and the brows.
+  VertexGroup& upper = built[0].mesh.group("rovis.upper_face");
+  for (std::uint32_t v = 0; v < built[0].mesh.positions.size(); ++v) {
+    const head::VertexRole& r = built[0].roles[v];
+    const glm::vec3& p = built[0].mesh.positions[v];
+    const bool lid = r.region == head::Region::UpperLid || r.region == head::Region::LowerLid;
+    if (lid || (r.region == head::Region::Skin && p.y < -0.04f && p.z > anatomy.mouth.z + 0.03f)) upper.vertices.push_back(v);
+  }
   MeshPart cap = head::section_cap(built[0]);
   std::vector<MeshPart> parts;
   for (auto& b : built) parts.push_back(std::move(b.mesh));
