@@ -140,6 +140,56 @@ class ROVIS_OT_clear(bpy.types.Operator):
         return {"FINISHED"}
 
 
+class ROVIS_OT_mapping_fill(bpy.types.Operator):
+    """Copy the preset's mapping into this object's table, to edit it row by row"""
+
+    bl_idname = "rovis.mapping_fill"
+    bl_label = "Fill from Preset"
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context):
+        return context.active_object is not None
+
+    def execute(self, context):
+        from .adapters import generate
+
+        preset = context.scene.rovis.preset
+        try:
+            count = generate.fill_mapping_table(context.active_object, None if preset == "AUTO" else preset)
+        except (ValueError, RuntimeError) as error:
+            self.report({"ERROR"}, str(error))
+            return {"CANCELLED"}
+        self.report({"INFO"}, f"RoVis: {count} mapping rows")
+        return {"FINISHED"}
+
+
+class ROVIS_OT_mapping_edit(bpy.types.Operator):
+    """Add a row to the mapping table, or remove the selected one"""
+
+    bl_idname = "rovis.mapping_edit"
+    bl_label = "Edit Mapping"
+    bl_options = {"REGISTER", "UNDO"}
+
+    action: bpy.props.EnumProperty(items=(("ADD", "Add", ""), ("REMOVE", "Remove", ""), ("CLEAR", "Clear", "")))
+
+    @classmethod
+    def poll(cls, context):
+        return context.active_object is not None
+
+    def execute(self, context):
+        obj = context.active_object
+        if self.action == "ADD":
+            obj.rovis_mapping.add()
+            obj.rovis_mapping_index = len(obj.rovis_mapping) - 1
+        elif self.action == "REMOVE" and 0 <= obj.rovis_mapping_index < len(obj.rovis_mapping):
+            obj.rovis_mapping.remove(obj.rovis_mapping_index)
+            obj.rovis_mapping_index = max(0, obj.rovis_mapping_index - 1)
+        elif self.action == "CLEAR":
+            obj.rovis_mapping.clear()
+        return {"FINISHED"}
+
+
 def draw_add_menu(self, context):
     self.layout.operator(ROVIS_OT_add_head.bl_idname, icon="MONKEY")
 
@@ -168,5 +218,6 @@ properties = {
         default=False, update=_update_cutaway),
 }
 
-classes = (ROVIS_OT_describe_text, ROVIS_OT_add_head, ROVIS_OT_generate, ROVIS_OT_clear, ROVIS_OT_preview)
+classes = (ROVIS_OT_describe_text, ROVIS_OT_add_head, ROVIS_OT_generate, ROVIS_OT_clear, ROVIS_OT_preview,
+           ROVIS_OT_mapping_fill, ROVIS_OT_mapping_edit)
 menus = ((bpy.types.VIEW3D_MT_mesh_add, draw_add_menu),)

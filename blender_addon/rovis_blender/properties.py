@@ -1,6 +1,7 @@
 """The panel's settings, kept per scene (so they save with the .blend and undo)."""
 import bpy
 
+from . import translations
 from .logic import mapping
 
 
@@ -12,6 +13,13 @@ _PRESET_ITEMS = [("AUTO", "Detect", "Pick the preset from the object's shape-key
 
 def _preset_items(self, context):
     return _PRESET_ITEMS
+
+
+class RoVisMappingRow(bpy.types.PropertyGroup):
+    """One row of an object's own mapping: a channel drives a shape key with a weight."""
+    channel: bpy.props.StringProperty(name="Channel", description="A RoVis channel, e.g. viseme.a")
+    key: bpy.props.StringProperty(name="Shape key", description="A shape key of this object or its children")
+    weight: bpy.props.FloatProperty(name="Weight", default=1.0, min=0.0, max=1.0)
 
 
 class RoVisSettings(bpy.types.PropertyGroup):
@@ -51,16 +59,36 @@ class RoVisSettings(bpy.types.PropertyGroup):
         return self.text
 
 
-classes = (RoVisSettings,)
+class RoVisPreferences(bpy.types.AddonPreferences):
+    bl_idname = __package__  # rovis_blender, or bl_ext.<repository>.rovis_blender as an extension
+
+    language: bpy.props.EnumProperty(name="Language", items=translations.LANGUAGES,
+                                     description="The language of RoVis's panel")
+
+    def draw(self, context):
+        self.layout.prop(self, "language")
+
+
+def language(context):
+    prefs = context.preferences.addons.get(__package__)
+    return prefs.preferences.language if prefs is not None and prefs.preferences is not None else "BLENDER"
+
+
+classes = (RoVisMappingRow, RoVisSettings, RoVisPreferences)
 
 
 def register():
     for cls in classes:
         bpy.utils.register_class(cls)
     bpy.types.Scene.rovis = bpy.props.PointerProperty(type=RoVisSettings)
+    # An object's own mapping table; when it has rows, it replaces the preset.
+    bpy.types.Object.rovis_mapping = bpy.props.CollectionProperty(type=RoVisMappingRow)
+    bpy.types.Object.rovis_mapping_index = bpy.props.IntProperty()
 
 
 def unregister():
+    del bpy.types.Object.rovis_mapping_index
+    del bpy.types.Object.rovis_mapping
     del bpy.types.Scene.rovis
     for cls in reversed(classes):
         bpy.utils.unregister_class(cls)

@@ -1,5 +1,7 @@
-"""The add-on's words in Romanian, for a Blender whose interface language is Romanian.
-Blender translates labels itself once they are registered (bpy.app.translations)."""
+"""The add-on's words in Romanian. Blender translates registered strings (bpy.app.translations)
+when its interface language has them; as of 3.4 and 5.0 Blender offers no Romanian at all, so
+the add-on's preferences also let the user pick Română for RoVis's own panel, and `tr` follows
+that choice (or a Romanian locale, should Blender gain one)."""
 import bpy
 
 # ("*", English) -> Romanian. Operator and property names, panel labels, the usual messages.
@@ -12,9 +14,28 @@ ROMANIAN = {
     "Generate": "Generează", "Clear": "Șterge", "Preview": "Previzualizare", "RoVis Head": "Capul RoVis",
     "Transparency": "Transparență", "Cut-away": "Secțiune", "Caption": "Subtitrare", "None": "Niciuna",
     "Word": "Cuvânt", "Syllable": "Silabă", "Name": "Nume", "Detail": "Detaliu",
+    "Fill from Preset": "Completează din model", "Mapping Table": "Tabelul de corespondență", "Channel": "Canal", "Shape key": "Cheie de formă", "Weight": "Pondere",
 }
 translations_dict = {"ro_RO": {("*", en): ro for en, ro in ROMANIAN.items()}}
 translations_dict["ro_RO"].update({("Operator", en): ro for en, ro in ROMANIAN.items()})
+
+
+LANGUAGES = (("BLENDER", "Blender's", "Follow Blender's interface language"),
+             ("en", "English", "RoVis in English"),
+             ("ro", "Română", "RoVis în română"))
+
+
+def romanian(preferences_language="BLENDER"):
+    if preferences_language == "ro":
+        return True
+    if preferences_language == "en":
+        return False
+    return bpy.app.translations.locale.startswith("ro")
+
+
+def tr(text, preferences_language="BLENDER"):
+    """`text` in the user's language for RoVis: Romanian where it has a translation."""
+    return ROMANIAN.get(text, text) if romanian(preferences_language) else text
 
 
 def register(name):

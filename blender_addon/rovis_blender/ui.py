@@ -1,7 +1,16 @@
 """The RoVis tab in the 3D View's sidebar."""
 import bpy
 
+from . import properties, translations
 from .logic import head as head_logic
+
+
+class ROVIS_UL_mapping(bpy.types.UIList):
+    def draw_item(self, context, layout, data, item, icon, active_data, active_property, index=0, flt_flag=0):
+        row = layout.row(align=True)
+        row.prop(item, "channel", text="", emboss=False)
+        row.prop(item, "key", text="", icon="SHAPEKEY_DATA")
+        row.prop(item, "weight", text="")
 
 
 class VIEW3D_PT_rovis(bpy.types.Panel):
@@ -15,55 +24,85 @@ class VIEW3D_PT_rovis(bpy.types.Panel):
         layout = self.layout
         settings = context.scene.rovis
         obj = context.active_object
+        language = properties.language(context)
+
+        def tr(text):
+            return translations.tr(text, language)
 
         box = layout.box()
-        box.label(text="Text", icon="TEXT")
-        box.prop(settings, "hide_text")
+        box.label(text=tr("Text"), icon="TEXT")
+        box.prop(settings, "hide_text", text=tr("Hide the text"))
         if settings.hide_text:
             box.prop(settings, "secret", text="")
         else:
             box.prop(settings, "text", text="")
-            box.prop(settings, "text_block")
+            box.prop(settings, "text_block", text=tr("Dialogue"))
 
         col = layout.column(align=True)
-        col.label(text="Timing", icon="TIME")
-        col.prop(settings, "rate")
-        col.prop(settings, "frame_start")
+        col.label(text=tr("Timing"), icon="TIME")
+        col.prop(settings, "rate", text=tr("Speech rate"))
+        col.prop(settings, "frame_start", text=tr("Start frame"))
         col.prop(context.scene.render, "fps")
 
         col = layout.column(align=True)
-        col.label(text="Face", icon="USER")
-        col.prop(settings, "emotion_intensity")
+        col.label(text=tr("Face"), icon="USER")
+        col.prop(settings, "emotion_intensity", text=tr("Emotion"))
         row = col.row(align=True)
-        row.prop(settings, "blinks")
-        row.prop(settings, "seed")
-        col.prop(settings, "model")
-        col.prop(settings, "density")
+        row.prop(settings, "blinks", text=tr("Blinks"))
+        row.prop(settings, "seed", text=tr("Seed"))
+        col.prop(settings, "model", text=tr("Model"))
+        col.prop(settings, "density", text=tr("Keys"))
 
         col = layout.column(align=True)
-        col.label(text="Mapping", icon="SHAPEKEY_DATA")
+        col.label(text=tr("Mapping"), icon="SHAPEKEY_DATA")
         col.prop(settings, "preset", text="")
-        col.prop(settings, "skip_missing")
+        col.prop(settings, "skip_missing", text=tr("Skip missing keys"))
 
         row = layout.row(align=True)
         row.scale_y = 1.4
-        row.operator("rovis.generate", icon="PLAY_SOUND")
-        row.operator("rovis.clear", icon="X")
-        layout.operator("rovis.add_head", icon="MONKEY")
+        row.operator("rovis.generate", text=tr("Generate"), icon="PLAY_SOUND")
+        row.operator("rovis.clear", text=tr("Clear"), icon="X")
+        layout.operator("rovis.add_head", text=tr("RoVis Head"), icon="MONKEY")
         row = layout.row(align=True)
-        row.label(text="Preview")
+        row.label(text=tr("Preview"))
         for speed, label in ((1.0, "1"), (0.5, "1/2"), (0.25, "1/4")):
             row.operator("rovis.preview", text=label).speed = speed
 
         if obj is not None and obj.get("rovis_head"):
             col = layout.column(align=True)
             col.label(text=head_logic.HEAD_NAME, icon="VIEWZOOM")
-            col.prop(obj, "rovis_transparency", slider=True)
-            col.prop(obj, "rovis_cutaway")
+            col.prop(obj, "rovis_transparency", text=tr("Transparency"), slider=True)
+            col.prop(obj, "rovis_cutaway", text=tr("Cut-away"))
 
         row = layout.row()
         row.enabled = not settings.hide_text  # a hidden text never shows, captions included
-        row.prop(settings, "caption")
+        row.prop(settings, "caption", text=tr("Caption"))
 
 
-classes = (VIEW3D_PT_rovis,)
+class VIEW3D_PT_rovis_mapping(bpy.types.Panel):
+    """The active object's own mapping table: when it has rows it replaces the preset."""
+    bl_label = "Mapping Table"
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "RoVis"
+    bl_parent_id = "VIEW3D_PT_rovis"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    @classmethod
+    def poll(cls, context):
+        # A list in a popover crashes Blender 3.4: only in the sidebar.
+        return context.active_object is not None and context.region is not None and context.region.type == "UI"
+
+    def draw(self, context):
+        obj = context.active_object
+        language = properties.language(context)
+        row = self.layout.row()
+        row.template_list("ROVIS_UL_mapping", "", obj, "rovis_mapping", obj, "rovis_mapping_index", rows=3)
+        buttons = row.column(align=True)
+        buttons.operator("rovis.mapping_edit", text="", icon="ADD").action = "ADD"
+        buttons.operator("rovis.mapping_edit", text="", icon="REMOVE").action = "REMOVE"
+        buttons.operator("rovis.mapping_edit", text="", icon="X").action = "CLEAR"
+        self.layout.operator("rovis.mapping_fill", text=translations.tr("Fill from Preset", language), icon="IMPORT")
+
+
+classes = (ROVIS_UL_mapping, VIEW3D_PT_rovis, VIEW3D_PT_rovis_mapping)

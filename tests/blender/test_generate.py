@@ -234,3 +234,40 @@ def test_word_captions_follow_the_frame(head):
         seen.add(caption.data.body)
     assert {"Bună", "ziua"} <= seen
     settings.caption = "NONE"
+
+
+def test_an_objects_own_mapping_table_replaces_the_preset(api, core, evaluated):
+    bpy.ops.wm.read_homefile(use_empty=True)
+    bpy.context.scene.render.fps = 24
+    obj = arkit_mesh(["jawOpen", "mouthClose"])
+    bpy.context.view_layer.objects.active = obj
+    for channel, key, weight in (("viseme.a", "jawOpen", 1.0), ("viseme.p_b_m", "mouthClose", 0.5)):
+        row = obj.rovis_mapping.add()
+        row.channel, row.key, row.weight = channel, key, weight
+    summary = api.generate(obj, "mama", density="frames")
+    assert summary["preset"] == "custom" and summary["curves"] == 2
+    tracks = core.animate("mama")
+    samples = tracks.sample(24.0)
+    bpy.context.scene.frame_set(6)
+    row = samples[5]
+    weights = {"jawOpen": float(row[tracks.channels.index("viseme.a")]),
+               "mouthClose": 0.5 * float(row[tracks.channels.index("viseme.p_b_m")])}
+    assert np.abs(evaluated(obj) - equation_4(obj, weights)).max() < 1e-5
+    # Fill from preset copies a preset's rows for editing.
+    head = api.add_head()
+    bpy.context.view_layer.objects.active = head
+    assert bpy.ops.rovis.mapping_fill() == {"FINISHED"}
+    assert ("viseme.a", "viseme.a") in {(r.channel, r.key) for r in head.rovis_mapping}
+
+
+def test_the_panel_speaks_romanian_when_chosen(addon):
+    # Blender itself offers no Romanian interface (3.4, 5.0): RoVis's preference picks it.
+    translations = importlib.import_module(addon.__name__ + ".translations")
+    prefs = bpy.context.preferences.addons[addon.__name__].preferences
+    prefs.language = "ro"
+    try:
+        assert translations.tr("Generate", prefs.language) == "Generează"
+        assert translations.tr("Speech rate", prefs.language) == "Viteza vorbirii"
+    finally:
+        prefs.language = "BLENDER"
+    assert translations.tr("Generate", "en") == "Generate"

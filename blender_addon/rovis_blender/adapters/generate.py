@@ -31,6 +31,10 @@ def generate(obj, text, *, rate=1.0, syllables_per_second=0.0, model="paper", em
     objects = animated_objects(obj)
     keys_by_object = {o.name: [b.name for b in o.data.shape_keys.key_blocks[1:]] for o in objects}
     presets = mapping.load_presets()
+    table = [(row.channel, row.key, row.weight) for row in getattr(obj, "rovis_mapping", ())]
+    if table and preset is None:  # the object's own table wins over detection
+        presets["custom"] = mapping.custom_preset(table)
+        preset = "custom"
     preset_id = preset or mapping.detect_preset(keys_by_object, presets)
     if preset_id not in presets:
         raise mapping.MappingError(f"no mapping preset fits the shape keys of '{obj.name}'"
@@ -52,6 +56,23 @@ def generate(obj, text, *, rate=1.0, syllables_per_second=0.0, model="paper", em
     result = keyplan.summary(tracks, mapped, plans, settings)
     scene.frame_end = max(scene.frame_end, int(result["frame_end"]))
     return result
+
+
+def fill_mapping_table(obj, preset=None):
+    """Copies a preset's mapping (the detected one by default) into the object's table, to edit."""
+    core = native.require_core()
+    objects = animated_objects(obj)
+    keys_by_object = {o.name: [b.name for b in o.data.shape_keys.key_blocks[1:]] for o in objects}
+    presets = mapping.load_presets()
+    preset_id = preset or mapping.detect_preset(keys_by_object, presets)
+    if preset_id not in presets:
+        raise mapping.MappingError(f"no mapping preset fits the shape keys of '{obj.name}'")
+    rows = mapping.preset_rows(presets[preset_id], core.animate("mama").channels, keys_by_object)
+    obj.rovis_mapping.clear()
+    for channel, key, weight in rows:
+        row = obj.rovis_mapping.add()
+        row.channel, row.key, row.weight = channel, key, weight
+    return len(rows)
 
 
 def clear(obj):

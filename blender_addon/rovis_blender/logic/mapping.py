@@ -48,6 +48,26 @@ def load_presets(folder=PRESET_DIR):
     return presets
 
 
+def custom_preset(rows):
+    """A preset from the panel's mapping table: rows of (channel, shape key, weight)."""
+    channels = {}
+    for channel, key, weight in rows:
+        if not channel or not key:
+            raise MappingError("every row of the mapping table needs a channel and a shape key")
+        if not 0.0 < weight <= 1.0:
+            raise MappingError(f"the weight of {channel} -> {key} must be in (0, 1], not {weight}")
+        channels.setdefault(channel, {})[key] = weight
+    return Preset("custom", "Custom table", (), channels)
+
+
+def preset_rows(preset, channels, keys_by_object):
+    """The rows a preset gives for these channels and objects, to fill the table for editing."""
+    if preset.identity:
+        names = set().union(*keys_by_object.values()) if keys_by_object else set()
+        return [(c, c, 1.0) for c in channels if c in names]
+    return [(c, key, float(w)) for c in channels for key, w in preset.channels.get(c, {}).items()]
+
+
 def detect_preset(keys_by_object, presets):
     """The preset whose detecting names the objects carry most of; None if none matches."""
     names = set().union(*keys_by_object.values()) if keys_by_object else set()
