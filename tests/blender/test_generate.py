@@ -271,3 +271,14 @@ def test_the_panel_speaks_romanian_when_chosen(addon):
     finally:
         prefs.language = "BLENDER"
     assert translations.tr("Generate", "en") == "Generate"
+
+
+def test_preview_slows_playback_and_the_speed_comes_back(addon, head):
+    scene = bpy.context.scene
+    scene.render.fps, scene.render.fps_base = 24, 1.0
+    assert bpy.ops.rovis.preview(speed=0.25) == {"FINISHED"}
+    assert scene.render.fps_base == pytest.approx(4.0) and scene.frame_current == scene.rovis.frame_start
+    assert bpy.ops.rovis.preview(speed=0.5) == {"FINISHED"}
+    assert scene.render.fps_base == pytest.approx(2.0), "speeds do not compound"
+    addon.operators.restore_speed(scene)  # what the end of playback runs
+    assert scene.render.fps_base == pytest.approx(1.0)
