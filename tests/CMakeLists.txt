@@ -77,4 +77,7 @@ else()
   message(WARNING "blender not found: the blender lane is not registered (run scripts/bootstrap)")
 endif()
 rovis_blender_lane(blender5 TIMEOUT 2400 COMMAND "${PROJECT_SOURCE_DIR}/scripts/lane-blender5")
+add_test(NAME blender5.gui-smoke COMMAND "${PROJECT_SOURCE_DIR}/scripts/lane-blender5" --gui)
+set_tests_properties(blender5.gui-smoke PROPERTIES LABELS blender5 TIMEOUT 2400 RUN_SERIAL TRUE
+  PASS_REGULAR_EXPRESSION "gui_smoke: panel drawn")
 rovis_blender_lane(blender-official TIMEOUT 1800 COMMAND "${PROJECT_SOURCE_DIR}/scripts/lane-blender-official")
