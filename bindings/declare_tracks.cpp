@@ -125,6 +125,25 @@ void declare_tracks(py::module_& m) {
       }, "(phoneme index in the utterance, start, end of its hold) for every phoneme, pauses included");
 
   m.def(
+      "fit_samples",
+      [](py::array_t<float, py::array::c_style | py::array::forcecast> values, double rate, double tolerance) {
+        if (values.ndim() != 1) throw py::value_error("values must be one-dimensional");
+        std::vector<Key> keys;
+        {
+          py::gil_scoped_release release;
+          keys = fit_samples(rate, {values.data(), static_cast<std::size_t>(values.size())}, tolerance);
+        }
+        py::array_t<double> rows({static_cast<py::ssize_t>(keys.size()), py::ssize_t{6}});
+        double* row = rows.mutable_data();
+        for (const Key& k : keys)
+          *row++ = k.time, *row++ = k.value, *row++ = k.left_time, *row++ = k.left_value, *row++ = k.right_time, *row++ = k.right_value;
+        return rows;
+      },
+      py::arg("values"), py::arg("rate"), py::arg("tolerance") = 0.01,
+      "Bezier keys for a curve sampled at `rate` Hz (straight lines between samples), within `tolerance`: "
+      "an (n, 6) array as Tracks.keys gives.");
+
+  m.def(
       "animate",
       [](const std::string& text, double rate, double syllables_per_second, const std::string& model,
          double emotion_intensity, bool blinks, std::uint64_t seed) {

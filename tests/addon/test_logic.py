@@ -130,3 +130,29 @@ def test_captions_follow_the_words_as_written_or_the_syllables():
     assert logic.caption.caption_at(syllables, middle) == "zi"
     assert logic.caption.caption_at(words, -1.0) == "" and logic.caption.caption_at(words, 1e6) == ""
     assert logic.caption.caption_timeline(tracks, text, "NONE") == []
+
+
+def test_keys_that_mix_channels_are_fitted_sparse_within_the_tolerance():
+    import numpy as np
+
+    tracks = rovis.animate("Ce mai faci? Bună ziua!")
+    rig = {"Face": ["jawOpen", "mouthStretchLeft", "mouthStretchRight", "mouthFunnel", "mouthPucker"]}
+    mapping = logic.mapping.resolve(logic.mapping.load_presets()["arkit"], tracks.channels, rig, on_missing="skip")
+    plans = {p.key: p for p in logic.keyplan.plan_curves(tracks, mapping, logic.keyplan.Settings(fps=24), fit_samples=rovis.fit_samples)}
+    jaw = plans["jawOpen"]
+    assert jaw.interpolation == "BEZIER"
+    assert len(jaw.frames) < 0.6 * tracks.duration * 24, "fewer keys than frames (the jaw opens on every syllable)"
+    # The keyed curve against the mix, at 240 Hz.
+    mix = np.zeros(int(tracks.duration * 240) + 1)
+    samples = tracks.sample(240.0)
+    for channel, weight in mapping.target_keys()[("Face", "jawOpen")]:
+        mix += weight * samples[:, tracks.channels.index(channel)]
+    mix = np.clip(mix, 0, 1)
+    t = (jaw.frames - 1) / 24
+    for i in range(0, len(mix) - 1, 3):
+        x = i / 240
+        j = min(np.searchsorted(t, x, side="right") - 1, len(t) - 2)
+        s = (x - t[j]) / (t[j + 1] - t[j])
+        u = 1 - s
+        value = u**3 * jaw.values[j] + 3 * u * u * s * jaw.right[j, 1] + 3 * u * s * s * jaw.left[j + 1, 1] + s**3 * jaw.values[j + 1]
+        assert abs(value - mix[i]) <= 0.0101, x

@@ -381,3 +381,20 @@ TEST(Timing, SyllablesPerSecondSetsThePaceWithinWords) {
 
 }  // namespace
 }  // namespace rovis
+
+namespace rovis {
+namespace {
+
+TEST(Keys, FitAnySampledCurveWithFewKeys) {
+  std::vector<float> values;
+  for (int i = 0; i < 2400; ++i) values.push_back(0.5f + 0.5f * static_cast<float>(std::sin(i / 240.0 * 6.0)));
+  const std::vector<Key> keys = fit_samples(240.0, values, 0.01);
+  EXPECT_LT(keys.size(), 40u) << "a few keys for ten seconds of a smooth curve";
+  for (std::size_t i = 0; i < values.size(); ++i)
+    ASSERT_NEAR(evaluate_keys(keys, static_cast<double>(i) / 240.0), values[i], 0.01) << "sample " << i;
+  EXPECT_TRUE(fit_samples(240.0, {}, 0.01).empty());
+  EXPECT_THROW(fit_samples(0.0, values, 0.01), Error);
+}
+
+}  // namespace
+}  // namespace rovis

@@ -42,7 +42,7 @@ def generate(obj, text, *, rate=1.0, syllables_per_second=0.0, model="paper", em
     tracks = core.animate(text, rate=rate, syllables_per_second=syllables_per_second, model=model,
                           emotion_intensity=emotion_intensity, blinks=blinks, seed=seed)
     mapped = mapping.resolve(presets[preset_id], tracks.channels, keys_by_object, on_missing)
-    plans = keyplan.plan_curves(tracks, mapped, settings)
+    plans = keyplan.plan_curves(tracks, mapped, settings, fit_samples=core.fit_samples)
     captions = caption.caption_timeline(tracks, text, caption_mode)
     window_manager = bpy.context.window_manager
     window_manager.progress_begin(0, len(objects))

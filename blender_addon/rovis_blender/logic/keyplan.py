@@ -39,36 +39,48 @@ def frame_count(duration, fps):
     return int(math.floor(duration * fps + 1e-9)) + 1
 
 
-def plan_curves(tracks, mapping, settings):
+# Mixed keys are fitted to the mix sampled this fast (then within the tolerance of that polyline).
+MIX_RATE = 240.0
+
+
+def plan_curves(tracks, mapping, settings, fit_samples=None):
     """One CurvePlan per mapped shape key. A key driven by one channel takes that channel's
-    Bezier keys scaled by the weight (exact: the sum is linear); a key that mixes channels, or
-    any key at density "frames", gets a LINEAR key on every frame of the mix, clamped to [0, 1]."""
+    Bezier keys scaled by the weight (exact: the sum is linear). A key that mixes channels is
+    the mix clamped to [0, 1]: fitted with Bezier keys by `fit_samples` (the core's), or, at
+    density "frames", a LINEAR key on every frame."""
     settings.check()
     fps, start = settings.fps, settings.frame_start
     channels = list(tracks.channels)
     beziers = tracks.keys(settings.tolerance) if settings.density == "bezier" else {}
-    samples = None
+    cache = {}
+
+    def mix(sources, rate):
+        if rate not in cache:
+            cache[rate] = tracks.sample(rate)
+        samples = cache[rate]
+        out = np.zeros(samples.shape[0], dtype=np.float64)
+        for channel, weight in sources:
+            out += weight * samples[:, channels.index(channel)]
+        return np.clip(out, 0.0, 1.0, out=out)
+
+    def bezier_plan(obj, key, rows, weight=1.0):
+        return CurvePlan(obj, key, start + rows[:, 0] * fps, weight * rows[:, 1],
+                         np.column_stack([start + rows[:, 2] * fps, weight * rows[:, 3]]),
+                         np.column_stack([start + rows[:, 4] * fps, weight * rows[:, 5]]), "BEZIER")
+
     plans = []
     for (obj, key), sources in sorted(mapping.target_keys().items()):
         if settings.density == "bezier" and len(sources) == 1:
             channel, weight = sources[0]
             rows = beziers.get(channel)
-            if rows is None:  # the channel never moves: one key at rest
-                rows = np.zeros((1, 6))
-            frames = start + rows[:, 0] * fps
-            plans.append(CurvePlan(obj, key, frames, weight * rows[:, 1],
-                                   np.column_stack([start + rows[:, 2] * fps, weight * rows[:, 3]]),
-                                   np.column_stack([start + rows[:, 4] * fps, weight * rows[:, 5]]), "BEZIER"))
-            continue
-        if samples is None:
-            samples = tracks.sample(fps)
-        mix = np.zeros(samples.shape[0], dtype=np.float64)
-        for channel, weight in sources:
-            mix += weight * samples[:, channels.index(channel)]
-        np.clip(mix, 0.0, 1.0, out=mix)
-        frames = start + np.arange(len(mix), dtype=np.float64)
-        points = np.column_stack([frames, mix])
-        plans.append(CurvePlan(obj, key, frames, mix, points.copy(), points.copy(), "LINEAR"))
+            plans.append(bezier_plan(obj, key, np.zeros((1, 6)) if rows is None else rows, weight))
+        elif settings.density == "bezier" and fit_samples is not None:
+            plans.append(bezier_plan(obj, key, fit_samples(mix(sources, MIX_RATE).astype(np.float32), MIX_RATE, settings.tolerance)))
+        else:
+            values = mix(sources, fps)
+            frames = start + np.arange(len(values), dtype=np.float64)
+            points = np.column_stack([frames, values])
+            plans.append(CurvePlan(obj, key, frames, values, points.copy(), points.copy(), "LINEAR"))
     return plans
 
 

@@ -107,6 +107,43 @@ double fit_span(std::vector<Key>& keys, double b_time, double b_value, const Cur
   return fit.worst;
 }
 
+// Drops every key from `first` + 1 on that the curve can do without: one segment over both of
+// its own, refitted, that stays within the tolerance. Most tries fail; a try is first made
+// against the keyed curve (cheap, within 0.8 T of the true one) and only one that passes there
+// is checked against the true curve, after `prepare(a, b)` readies it for that span.
+template <typename Prepare, typename Curve>
+double drop_needless_keys(std::vector<Key>& keys, std::size_t first, Prepare prepare, const Curve& curve, double tolerance) {
+  double worst = 0.0;
+  std::size_t anchor = first;
+  for (std::size_t k = first + 1; k < keys.size(); ++k) {
+    if (k + 1 < keys.size()) {
+      const Key &before = keys[anchor], &dropped = keys[k], &after = keys[k + 1];
+      auto keyed = [&](double t) { return CurvePoint{t < dropped.time ? bezier(before, dropped, t) : bezier(dropped, after, t)}; };
+      Key a = before, b = after;
+      if (fit_segment(a, b, keyed).worst <= tolerance * kFitMargin) {
+        prepare(a.time, b.time);
+        if (const SegmentFit merged = fit_segment(a, b, curve); merged.worst <= tolerance * kFitMargin) {
+          worst = std::max(worst, merged.worst);
+          keys[anchor].right_value = a.right_value, keys[anchor].right_time = a.right_time;
+          keys[k + 1].left_value = b.left_value, keys[k + 1].left_time = b.left_time;
+          continue;
+        }
+      }
+    }
+    keys[++anchor] = keys[k];
+  }
+  keys.resize(anchor + 1);
+  return worst;
+}
+
+// The outer handles of the first and last keys, flat and as long as their inner ones.
+void set_outer_handles(std::vector<Key>& keys) {
+  if (keys.empty()) return;
+  Key &first = keys.front(), &last = keys.back();
+  first.left_time = first.time - (first.right_time - first.time), first.left_value = first.value;
+  last.right_time = last.time + (last.time - last.left_time), last.right_value = last.value;
+}
+
 // The keys of eq. 6's rise for one omega on tau in [0, 1] with alpha 1, fitted once and reused
 // for every occurrence with that omega: time maps linearly and values scale by alpha <= 1, so
 // the error stays within the tolerance. The fall mirrors the rise (dominance.cpp).
@@ -268,6 +305,34 @@ double evaluate_keys(const std::vector<Key>& keys, double time) {
   return bezier(*(it - 1), *it, time);
 }
 
+std::vector<Key> fit_samples(double rate, std::span<const float> values, double tolerance) {
+  if (!(tolerance > 0.0)) throw Error("the key tolerance must be positive");
+  if (!(rate > 0.0)) throw Error("the sample rate must be positive");
+  std::vector<Key> keys;
+  if (values.empty()) return keys;
+  const std::size_t n = values.size();
+  // The truth between samples is the straight line through them.
+  auto curve = [&](double t) {
+    const double x = std::clamp(t * rate, 0.0, static_cast<double>(n - 1));
+    const auto i = std::min(static_cast<std::size_t>(x), n - 1);
+    const double next = values[std::min(i + 1, n - 1)];
+    return CurvePoint{values[i] + (x - static_cast<double>(i)) * (next - values[i])};
+  };
+  // Knots where the curve turns, leaves or reaches zero; the fit adds keys where it must.
+  std::vector<std::size_t> knots{0};
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const double before = values[i] - values[i - 1], after = values[i + 1] - values[i];
+    if ((before > 0) != (after > 0) || (before < 0) != (after < 0)) knots.push_back(i);
+  }
+  if (n > 1) knots.push_back(n - 1);
+  keys.push_back({0.0, values[0]});
+  for (std::size_t k = 1; k < knots.size(); ++k)
+    fit_span(keys, static_cast<double>(knots[k]) / rate, values[knots[k]], curve, tolerance * kFitMargin);
+  drop_needless_keys(keys, 0, [](double, double) {}, curve, tolerance);
+  set_outer_handles(keys);
+  return keys;
+}
+
 KeySet fit_keys(const Tracks& tracks, double tolerance) {
   if (!(tolerance > 0.0)) throw Error("the key tolerance must be positive");
   KeySet out;
@@ -376,37 +441,13 @@ KeySet fit_keys(const Tracks& tracks, double tolerance) {
           }
         }
 
-        // Then drop every key the curve can do without: one segment over both of its own,
-        // refitted, that stays within the tolerance. Most tries fail; a try is first made
-        // against the keyed curve (cheap, within 0.8 T of the true one) and only one that passes
-        // there is checked against the true curve.
         cursor = members.cursor(knots.front());
-        std::size_t anchor = window_keys;
-        for (std::size_t k = window_keys + 1; k < keys.size(); ++k) {
-          if (k + 1 < keys.size()) {
-            const Key &before = keys[anchor], &dropped = keys[k], &after = keys[k + 1];
-            auto keyed = [&](double t) { return CurvePoint{t < dropped.time ? bezier(before, dropped, t) : bezier(dropped, after, t)}; };
-            Key a = before, b = after;
-            if (fit_segment(a, b, keyed).worst <= tolerance * kFitMargin) {
-              if (!cohen_massaro) members.overlapping(cursor, a.time, b.time, nearby);
-              if (const SegmentFit merged = fit_segment(a, b, curve); merged.worst <= tolerance * kFitMargin) {
-                out.max_error = std::max(out.max_error, merged.worst);
-                keys[anchor].right_value = a.right_value, keys[anchor].right_time = a.right_time;
-                keys[k + 1].left_value = b.left_value, keys[k + 1].left_time = b.left_time;
-                continue;
-              }
-            }
-          }
-          keys[++anchor] = keys[k];
-        }
-        keys.resize(anchor + 1);
+        auto gather = [&](double a, double b) {
+          if (!cohen_massaro) members.overlapping(cursor, a, b, nearby);
+        };
+        out.max_error = std::max(out.max_error, drop_needless_keys(keys, window_keys, gather, curve, tolerance));
       }
-      // The outer handles of the first and last keys, flat and as long as their inner ones.
-      if (!keys.empty()) {
-        Key &first = keys.front(), &last = keys.back();
-        first.left_time = first.time - (first.right_time - first.time), first.left_value = first.value;
-        last.right_time = last.time + (last.time - last.left_time), last.right_value = last.value;
-      }
+      set_outer_handles(keys);
       out.key_count += keys.size();
       out.channels.push_back(std::move(channel_keys));
     }

@@ -3,6 +3,7 @@
 // keyed curve stays within a tolerance of the engine's normalized curve, so an animator can edit
 // keys without fighting hundreds of them.
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "rovis/tracks/animation.hpp"
@@ -31,6 +32,10 @@ struct KeySet {
 
 // Fits keys to every channel. Throws rovis::Error for a tolerance <= 0.
 KeySet fit_keys(const Tracks& tracks, double tolerance = 0.01);
+
+// Keys for any sampled curve (`values` at `rate` Hz from time 0; between samples the straight
+// line), within `tolerance` of it: for a rig's shape key that mixes several channels.
+std::vector<Key> fit_samples(double rate, std::span<const float> values, double tolerance = 0.01);
 
 // The keyed curve at `time`: cubic Bezier segments between keys (their handles a third of the
 // way, so time stays linear), constant before the first key and after the last.
