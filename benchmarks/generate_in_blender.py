@@ -35,6 +35,19 @@ for density in ("bezier", "frames"):
     print(f"generate_in_blender: Blender {bpy.app.version_string}, {words} words, {seconds:.0f} s of speech, "
           f"density {density}: {result['keys']} keys on {result['curves']} curves in {min(runs):.2f} s (best of 3)")
 
+# A rig whose keys mix channels (ARKit names on a small grid): those keys are fitted to the mix.
+bpy.ops.mesh.primitive_grid_add(x_subdivisions=20, y_subdivisions=20)
+rig = bpy.context.active_object
+rig.shape_key_add(name="Basis")
+for name in ("jawOpen", "mouthClose", "mouthFunnel", "mouthPucker", "mouthPressLeft", "mouthPressRight", "mouthStretchLeft",
+             "mouthStretchRight", "mouthSmileLeft", "mouthSmileRight", "mouthRollLower", "mouthUpperUpLeft", "mouthUpperUpRight",
+             "mouthLowerDownLeft", "mouthLowerDownRight", "eyeBlinkLeft", "eyeBlinkRight", "browInnerUp"):
+    rig.shape_key_add(name=name, from_mix=False)
+start = time.perf_counter()
+result = api.generate(rig, text, on_missing="skip")
+print(f"generate_in_blender: an ARKit rig, {seconds:.0f} s of speech: {result['keys']} keys on {result['curves']} curves "
+      f"in {time.perf_counter() - start:.2f} s")
+
 # The naive way: keyframe_insert on every frame, 40 keys. It grows faster than linearly, so
 # measure a short stretch and say what a straight line would give for 14,400 frames.
 blocks = [b for b in head.data.shape_keys.key_blocks[1:41]]
