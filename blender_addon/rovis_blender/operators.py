@@ -190,6 +190,32 @@ class ROVIS_OT_mapping_edit(bpy.types.Operator):
         return {"FINISHED"}
 
 
+class ROVIS_OT_emotion_masks(bpy.types.Operator):
+    """Mask the rig's emotion keys so that they leave the lips to speech: grown from the vertex group rovis.upper_face"""
+
+    bl_idname = "rovis.emotion_masks"
+    bl_label = "Mask Emotions"
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context):
+        return context.active_object is not None and context.active_object.type == "MESH"
+
+    def execute(self, context):
+        from .adapters import generate, head
+
+        obj = context.active_object
+        preset = context.scene.rovis.preset
+        try:
+            keys = generate.emotion_keys(obj, None if preset == "AUTO" else preset)
+            masked = head.set_emotion_masks(obj, keys=keys)
+        except (ValueError, RuntimeError) as error:
+            self.report({"ERROR"}, str(error))
+            return {"CANCELLED"}
+        self.report({"INFO"}, f"RoVis: masked {len(masked)} emotion keys")
+        return {"FINISHED"}
+
+
 def draw_add_menu(self, context):
     self.layout.operator(ROVIS_OT_add_head.bl_idname, icon="MONKEY")
 
@@ -219,5 +245,5 @@ properties = {
 }
 
 classes = (ROVIS_OT_describe_text, ROVIS_OT_add_head, ROVIS_OT_generate, ROVIS_OT_clear, ROVIS_OT_preview,
-           ROVIS_OT_mapping_fill, ROVIS_OT_mapping_edit)
+           ROVIS_OT_mapping_fill, ROVIS_OT_mapping_edit, ROVIS_OT_emotion_masks)
 menus = ((bpy.types.VIEW3D_MT_mesh_add, draw_add_menu),)

@@ -14,7 +14,7 @@ ROMANIAN = {
     "Generate": "Generează", "Clear": "Șterge", "Preview": "Previzualizare", "RoVis Head": "Capul RoVis",
     "Transparency": "Transparență", "Cut-away": "Secțiune", "Caption": "Subtitrare", "None": "Niciuna",
     "Word": "Cuvânt", "Syllable": "Silabă", "Name": "Nume", "Detail": "Detaliu",
-    "Fill from Preset": "Completează din model", "Mapping Table": "Tabelul de corespondență", "Channel": "Canal", "Shape key": "Cheie de formă", "Weight": "Pondere",
+    "Fill from Preset": "Completează din model", "Mapping Table": "Tabelul de corespondență", "Mask Emotions": "Mascează emoțiile", "Channel": "Canal", "Shape key": "Cheie de formă", "Weight": "Pondere",
 }
 translations_dict = {"ro_RO": {("*", en): ro for en, ro in ROMANIAN.items()}}
 translations_dict["ro_RO"].update({("Operator", en): ro for en, ro in ROMANIAN.items()})

@@ -103,6 +103,7 @@ class VIEW3D_PT_rovis_mapping(bpy.types.Panel):
         buttons.operator("rovis.mapping_edit", text="", icon="REMOVE").action = "REMOVE"
         buttons.operator("rovis.mapping_edit", text="", icon="X").action = "CLEAR"
         self.layout.operator("rovis.mapping_fill", text=translations.tr("Fill from Preset", language), icon="IMPORT")
+        self.layout.operator("rovis.emotion_masks", text=translations.tr("Mask Emotions", language), icon="MOD_MASK")
 
 
 classes = (ROVIS_UL_mapping, VIEW3D_PT_rovis, VIEW3D_PT_rovis_mapping)

@@ -282,3 +282,17 @@ def test_preview_slows_playback_and_the_speed_comes_back(addon, head):
     assert scene.render.fps_base == pytest.approx(2.0), "speeds do not compound"
     addon.operators.restore_speed(scene)  # what the end of playback runs
     assert scene.render.fps_base == pytest.approx(1.0)
+
+
+def test_emotion_masks_on_another_rig_start_from_its_upper_face_group(api):
+    bpy.ops.wm.read_homefile(use_empty=True)
+    obj = arkit_mesh()
+    bpy.context.view_layer.objects.active = obj
+    with pytest.raises(RuntimeError, match="rovis.upper_face"):
+        bpy.ops.rovis.emotion_masks()
+    top = [v.index for v in obj.data.vertices if v.co.y > 0.5]
+    obj.vertex_groups.new(name="rovis.upper_face").add(top, 1.0, "REPLACE")
+    assert bpy.ops.rovis.emotion_masks() == {"FINISHED"}
+    blocks = obj.data.shape_keys.key_blocks
+    assert blocks["browInnerUp"].vertex_group == "rovis.mask.browInnerUp", "an emotion target of the ARKit preset"
+    assert blocks["jawOpen"].vertex_group == "", "speech keys stay unmasked"

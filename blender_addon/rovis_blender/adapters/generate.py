@@ -75,6 +75,24 @@ def fill_mapping_table(obj, preset=None):
     return len(rows)
 
 
+def emotion_keys(obj, preset=None):
+    """The object's shape keys that the (detected) preset drives from emotion channels only."""
+    objects = animated_objects(obj)
+    keys_by_object = {o.name: [b.name for b in o.data.shape_keys.key_blocks[1:]] for o in objects}
+    presets = mapping.load_presets()
+    preset_id = preset or mapping.detect_preset(keys_by_object, presets)
+    if preset_id not in presets:
+        raise mapping.MappingError(f"no mapping preset fits the shape keys of '{obj.name}'")
+    chosen = presets[preset_id]
+    names = set(keys_by_object[obj.name])
+    if chosen.identity:
+        return sorted(n for n in names if n.startswith("emotion."))
+    # A key that speech also drives (ARKit's jawOpen) must stay unmasked, or the mask would stop speech.
+    speech = {key for channel, targets in chosen.channels.items() if channel.startswith("viseme.") for key in targets}
+    return sorted({key for channel, targets in chosen.channels.items() if channel.startswith("emotion.")
+                   for key in targets if key in names and key not in speech})
+
+
 def clear(obj):
     """Removes RoVis's animation from `obj` (and its children); the user's stays."""
     for o in (obj, *obj.children):

@@ -81,9 +81,10 @@ def add_head(name=logic.HEAD_NAME, level=1, collection=None):
     return head
 
 
-def set_emotion_masks(obj, seed_group=logic.UPPER_FACE_GROUP, part=None, prefix="emotion."):
-    """Gives each emotion key of `obj` a mask grown from `seed_group` (the core's emotion_mask),
-    as a vertex group set on the key, so that an emotion does not pull the lips while they speak."""
+def set_emotion_masks(obj, seed_group=logic.UPPER_FACE_GROUP, part=None, prefix="emotion.", keys=None):
+    """Gives each emotion key of `obj` (those named in `keys`, else those starting with `prefix`)
+    a mask grown from `seed_group` (the core's emotion_mask), as a vertex group set on the key,
+    so that an emotion does not pull the lips while they speak."""
     core = native.require_core()
     if seed_group not in obj.vertex_groups or obj.data.shape_keys is None:
         raise ValueError(f"'{obj.name}' needs shape keys and a vertex group '{seed_group}' over the upper face")
@@ -106,7 +107,7 @@ def set_emotion_masks(obj, seed_group=logic.UPPER_FACE_GROUP, part=None, prefix=
                 seed[v.index] = g.weight
     masked = []
     for block in obj.data.shape_keys.key_blocks[1:]:
-        if not block.name.startswith(prefix):
+        if not (block.name in keys if keys is not None else block.name.startswith(prefix)):
             continue
         target = np.empty(n * 3, dtype=np.float32)
         block.data.foreach_get("co", target)
