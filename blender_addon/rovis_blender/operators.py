@@ -4,6 +4,16 @@ import bpy
 from . import logic, native
 
 
+class ActiveObjectOperator:
+    """What RoVis's operators on the active object share: undo, and a poll for an object."""
+
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context):
+        return context.active_object is not None
+
+
 class ROVIS_OT_describe_text(bpy.types.Operator):
     """Check a Romanian text with the RoVis core and report what it finds"""
 
@@ -49,19 +59,14 @@ class ROVIS_OT_add_head(bpy.types.Operator):
         return {"FINISHED"}
 
 
-class ROVIS_OT_generate(bpy.types.Operator):
+class ROVIS_OT_generate(ActiveObjectOperator, bpy.types.Operator):
     """Animate the active object saying the text: visemes, tongue, emotions and blinks as keys"""
 
     bl_idname = "rovis.generate"
     bl_label = "Generate"
-    bl_options = {"REGISTER", "UNDO"}
 
     text: bpy.props.StringProperty(name="Text", default="", options={"SKIP_SAVE"},
                                    description="The text to say; empty takes the panel's")
-
-    @classmethod
-    def poll(cls, context):
-        return context.active_object is not None
 
     def execute(self, context):
         from .adapters import generate
@@ -122,16 +127,11 @@ def restore_speed(scene, *args):
         del scene["rovis_fps_base"]
 
 
-class ROVIS_OT_clear(bpy.types.Operator):
+class ROVIS_OT_clear(ActiveObjectOperator, bpy.types.Operator):
     """Remove RoVis's animation from the active object; your own keys stay"""
 
     bl_idname = "rovis.clear"
     bl_label = "Clear"
-    bl_options = {"REGISTER", "UNDO"}
-
-    @classmethod
-    def poll(cls, context):
-        return context.active_object is not None
 
     def execute(self, context):
         from .adapters import generate
@@ -140,16 +140,11 @@ class ROVIS_OT_clear(bpy.types.Operator):
         return {"FINISHED"}
 
 
-class ROVIS_OT_mapping_fill(bpy.types.Operator):
+class ROVIS_OT_mapping_fill(ActiveObjectOperator, bpy.types.Operator):
     """Copy the preset's mapping into this object's table, to edit it row by row"""
 
     bl_idname = "rovis.mapping_fill"
     bl_label = "Fill from Preset"
-    bl_options = {"REGISTER", "UNDO"}
-
-    @classmethod
-    def poll(cls, context):
-        return context.active_object is not None
 
     def execute(self, context):
         from .adapters import generate
@@ -164,18 +159,13 @@ class ROVIS_OT_mapping_fill(bpy.types.Operator):
         return {"FINISHED"}
 
 
-class ROVIS_OT_mapping_edit(bpy.types.Operator):
+class ROVIS_OT_mapping_edit(ActiveObjectOperator, bpy.types.Operator):
     """Add a row to the mapping table, or remove the selected one"""
 
     bl_idname = "rovis.mapping_edit"
     bl_label = "Edit Mapping"
-    bl_options = {"REGISTER", "UNDO"}
 
     action: bpy.props.EnumProperty(items=(("ADD", "Add", ""), ("REMOVE", "Remove", ""), ("CLEAR", "Clear", "")))
-
-    @classmethod
-    def poll(cls, context):
-        return context.active_object is not None
 
     def execute(self, context):
         obj = context.active_object
@@ -190,16 +180,11 @@ class ROVIS_OT_mapping_edit(bpy.types.Operator):
         return {"FINISHED"}
 
 
-class ROVIS_OT_emotion_masks(bpy.types.Operator):
+class ROVIS_OT_emotion_masks(ActiveObjectOperator, bpy.types.Operator):
     """Mask the rig's emotion keys so that they leave the lips to speech: grown from the vertex group rovis.upper_face"""
 
     bl_idname = "rovis.emotion_masks"
     bl_label = "Mask Emotions"
-    bl_options = {"REGISTER", "UNDO"}
-
-    @classmethod
-    def poll(cls, context):
-        return context.active_object is not None and context.active_object.type == "MESH"
 
     def execute(self, context):
         from .adapters import generate, head

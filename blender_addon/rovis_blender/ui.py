@@ -13,12 +13,17 @@ class ROVIS_UL_mapping(bpy.types.UIList):
         row.prop(item, "weight", text="")
 
 
-class VIEW3D_PT_rovis(bpy.types.Panel):
-    bl_label = "RoVis"
-    bl_idname = "VIEW3D_PT_rovis"
+class SidebarPanel:
+    """RoVis's tab in the 3D View's sidebar."""
+
     bl_space_type = "VIEW_3D"
     bl_region_type = "UI"
     bl_category = "RoVis"
+
+
+class VIEW3D_PT_rovis(SidebarPanel, bpy.types.Panel):
+    bl_label = "RoVis"
+    bl_idname = "VIEW3D_PT_rovis"
 
     def draw(self, context):
         layout = self.layout
@@ -79,12 +84,9 @@ class VIEW3D_PT_rovis(bpy.types.Panel):
         row.prop(settings, "caption", text=tr("Caption"))
 
 
-class VIEW3D_PT_rovis_mapping(bpy.types.Panel):
+class VIEW3D_PT_rovis_mapping(SidebarPanel, bpy.types.Panel):
     """The active object's own mapping table: when it has rows it replaces the preset."""
     bl_label = "Mapping Table"
-    bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = "RoVis"
     bl_parent_id = "VIEW3D_PT_rovis"
     bl_options = {"DEFAULT_CLOSED"}
 

@@ -29,19 +29,15 @@ def generate(obj, text, *, rate=1.0, syllables_per_second=0.0, model="paper", em
                                 density=density, tolerance=tolerance)
     settings.check()
     objects = animated_objects(obj)
-    keys_by_object = {o.name: [b.name for b in o.data.shape_keys.key_blocks[1:]] for o in objects}
-    presets = mapping.load_presets()
     table = [(row.channel, row.key, row.weight) for row in getattr(obj, "rovis_mapping", ())]
     if table and preset is None:  # the object's own table wins over detection
-        presets["custom"] = mapping.custom_preset(table)
-        preset = "custom"
-    preset_id = preset or mapping.detect_preset(keys_by_object, presets)
-    if preset_id not in presets:
-        raise mapping.MappingError(f"no mapping preset fits the shape keys of '{obj.name}'"
-                                   if preset is None else f"unknown preset '{preset}'; use one of {', '.join(presets)}")
+        chosen = mapping.custom_preset(table)
+        keys_by_object = {o.name: [b.name for b in o.data.shape_keys.key_blocks[1:]] for o in objects}
+    else:
+        chosen, keys_by_object = chosen_preset(obj, preset)
     tracks = core.animate(text, rate=rate, syllables_per_second=syllables_per_second, model=model,
                           emotion_intensity=emotion_intensity, blinks=blinks, seed=seed)
-    mapped = mapping.resolve(presets[preset_id], tracks.channels, keys_by_object, on_missing)
+    mapped = mapping.resolve(chosen, tracks.channels, keys_by_object, on_missing)
     plans = keyplan.plan_curves(tracks, mapped, settings, fit_samples=core.fit_samples)
     captions = caption.caption_timeline(tracks, text, caption_mode)
     window_manager = bpy.context.window_manager
@@ -58,16 +54,22 @@ def generate(obj, text, *, rate=1.0, syllables_per_second=0.0, model="paper", em
     return result
 
 
-def fill_mapping_table(obj, preset=None):
-    """Copies a preset's mapping (the detected one by default) into the object's table, to edit."""
-    core = native.require_core()
-    objects = animated_objects(obj)
-    keys_by_object = {o.name: [b.name for b in o.data.shape_keys.key_blocks[1:]] for o in objects}
+def chosen_preset(obj, preset=None):
+    """(the preset, {object: key names}): `preset` by id, else the one detected from the keys."""
+    keys_by_object = {o.name: [b.name for b in o.data.shape_keys.key_blocks[1:]] for o in animated_objects(obj)}
     presets = mapping.load_presets()
     preset_id = preset or mapping.detect_preset(keys_by_object, presets)
     if preset_id not in presets:
-        raise mapping.MappingError(f"no mapping preset fits the shape keys of '{obj.name}'")
-    rows = mapping.preset_rows(presets[preset_id], core.animate("mama").channels, keys_by_object)
+        raise mapping.MappingError(f"no mapping preset fits the shape keys of '{obj.name}'"
+                                   if preset is None else f"unknown preset '{preset}'; use one of {', '.join(presets)}")
+    return presets[preset_id], keys_by_object
+
+
+def fill_mapping_table(obj, preset=None):
+    """Copies a preset's mapping (the detected one by default) into the object's table, to edit."""
+    core = native.require_core()
+    chosen, keys_by_object = chosen_preset(obj, preset)
+    rows = mapping.preset_rows(chosen, core.animate("mama").channels, keys_by_object)
     obj.rovis_mapping.clear()
     for channel, key, weight in rows:
         row = obj.rovis_mapping.add()
@@ -77,13 +79,7 @@ def fill_mapping_table(obj, preset=None):
 
 def emotion_keys(obj, preset=None):
     """The object's shape keys that the (detected) preset drives from emotion channels only."""
-    objects = animated_objects(obj)
-    keys_by_object = {o.name: [b.name for b in o.data.shape_keys.key_blocks[1:]] for o in objects}
-    presets = mapping.load_presets()
-    preset_id = preset or mapping.detect_preset(keys_by_object, presets)
-    if preset_id not in presets:
-        raise mapping.MappingError(f"no mapping preset fits the shape keys of '{obj.name}'")
-    chosen = presets[preset_id]
+    chosen, keys_by_object = chosen_preset(obj, preset)
     names = set(keys_by_object[obj.name])
     if chosen.identity:
         return sorted(n for n in names if n.startswith("emotion."))
