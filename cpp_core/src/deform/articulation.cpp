@@ -71,10 +71,6 @@ using glm::vec3;
 constexpr float kPi = std::numbers::pi_v<float>;
 constexpr float kJawRadians = 14.0f * kPi / 180.0f;
 
-float smoothstep(float edge0, float edge1, float x) {
-  const float t = std::clamp((x - edge0) / (edge1 - edge0), 0.0f, 1.0f);
-  return t * t * (3.0f - 2.0f * t);
-}
 // 1 at distance 0, falling smoothly to exactly 0 at `radius`.
 float bump(float distance, float radius) { return 1.0f - smoothstep(0.0f, radius, std::abs(distance)); }
 
@@ -182,17 +178,6 @@ vec3 lip_and_jaw(const FieldInput& in, const ArticulationRow& row, const vec3& l
 // The tongue's upper midline at rest, as (y, z) in order of y.
 using Profile = std::vector<std::pair<float, float>>;
 
-float profile_at(const Profile& profile, float y) {
-  if (y <= profile.front().first) return profile.front().second;
-  for (std::size_t i = 1; i < profile.size(); ++i)
-    if (y <= profile[i].first) {
-      const auto& [y0, z0] = profile[i - 1];
-      const auto& [y1, z1] = profile[i];
-      return z0 + (z1 - z0) * (y - y0) / (y1 - y0);
-    }
-  return profile.back().second;
-}
-
 vec3 tongue_shape(const FieldInput& in, const ArticulationRow& row, const vec3& rest_tip, const Profile& rest_top) {
   const Anatomy& a = in.a;
   const VertexRole& r = in.r;
@@ -202,7 +187,7 @@ vec3 tongue_shape(const FieldInput& in, const ArticulationRow& row, const vec3& 
   if (h != 0.0f) d += smoothstep(0.45f, 1.0f, r.along) * h * (a.tip_contact(f) - rest_tip);
   if (const auto v = static_cast<float>(row["body_height"]); v != 0.0f) {
     const float y = a.incisor_back + 0.03f + (a.velum_y() - a.incisor_back - 0.03f) * static_cast<float>(row["body_back"]);
-    const float rise = a.roof_z(y) - 0.0012f - profile_at(rest_top, y);
+    const float rise = a.roof_z(y) - 0.0012f - piecewise(rest_top, y);
     d.z += v * rise * bump(in.p.y - y, 0.022f) * (0.35f + 0.65f * r.top);
   }
   if (const auto v = static_cast<float>(row["groove"]); v != 0.0f)

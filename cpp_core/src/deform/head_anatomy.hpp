@@ -1,7 +1,9 @@
 #pragma once
 // The bundled head's anatomy: where its parts are (from the shape of the skull), and what each
 // vertex is, so that the deformation fields of articulation.cpp know what to move.
+#include <algorithm>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -9,6 +11,25 @@
 #include "rovis/deform/mesh.hpp"
 
 namespace rovis::head {
+
+inline float smoothstep(float edge0, float edge1, float x) {
+  const float t = std::clamp((x - edge0) / (edge1 - edge0), 0.0f, 1.0f);
+  return t * t * (3.0f - 2.0f * t);
+}
+
+inline float lerp(float a, float b, float t) { return a + (b - a) * t; }
+
+// Piecewise linear through (x, y) points sorted by x, clamped at the ends.
+inline float piecewise(const std::vector<std::pair<float, float>>& points, float x) {
+  if (x <= points.front().first) return points.front().second;
+  for (std::size_t i = 1; i < points.size(); ++i)
+    if (x <= points[i].first) {
+      const auto& [x0, y0] = points[i - 1];
+      const auto& [x1, y1] = points[i];
+      return lerp(y0, y1, (x - x0) / (x1 - x0));
+    }
+  return points.back().second;
+}
 
 // Landmark places in metres, in the head's frame: origin between the ears, Z up, the face
 // looking along -Y, the character's left at +X.

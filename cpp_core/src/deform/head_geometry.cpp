@@ -19,10 +19,6 @@ namespace {
 using glm::vec3;
 constexpr float kPi = std::numbers::pi_v<float>;
 
-float smoothstep(float edge0, float edge1, float x) {
-  const float t = std::clamp((x - edge0) / (edge1 - edge0), 0.0f, 1.0f);
-  return t * t * (3.0f - 2.0f * t);
-}
 float smin(float a, float b, float k) {
   const float h = std::max(k - std::abs(a - b), 0.0f) / k;
   return std::min(a, b) - h * h * k * 0.25f;
@@ -70,20 +66,6 @@ vec3 cast(const vec3& origin, const vec3& direction) {
     (skull(origin + mid * direction) > 0.0f ? hi : lo) = mid;
   }
   return origin + hi * direction;
-}
-
-float lerp(float a, float b, float t) { return a + (b - a) * t; }
-
-// Piecewise linear through (x, y) points sorted by x, clamped at the ends.
-float piecewise(const std::vector<std::pair<float, float>>& points, float x) {
-  if (x <= points.front().first) return points.front().second;
-  for (std::size_t i = 1; i < points.size(); ++i)
-    if (x <= points[i].first) {
-      const auto& [x0, y0] = points[i - 1];
-      const auto& [x1, y1] = points[i];
-      return lerp(y0, y1, (x - x0) / (x1 - x0));
-    }
-  return points.back().second;
 }
 
 vec3 bezier(const vec3& p0, const vec3& p1, const vec3& p2, const vec3& p3, float u) {

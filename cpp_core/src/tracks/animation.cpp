@@ -155,19 +155,28 @@ void Tracks::normalize_groups(float* all) const {
   }
 }
 
+std::pair<const Tracks::Dominance*, const Tracks::Dominance*> Tracks::dominances_near(double t) const {
+  const auto first = std::lower_bound(dominances_.begin(), dominances_.end(), t - 3.0,
+                                      [](const Dominance& d, double x) { return d.centre < x; });
+  const auto last = std::upper_bound(first, dominances_.end(), t + 3.0, [](double x, const Dominance& d) { return x < d.centre; });
+  return {dominances_.data() + (first - dominances_.begin()), dominances_.data() + (last - dominances_.begin())};
+}
+
+double Tracks::dominance_at(const Dominance& d, double t) {
+  const double offset = t - d.centre;
+  return d.alpha * std::exp(-(offset < 0 ? d.theta_before : d.theta_after) * std::abs(offset));
+}
+
 void Tracks::cohen_massaro_visemes(Seconds time, float* weights) const {
-  // Dominance is never zero, but beyond 3 s it is below e^-20 of any neighbour's: skip it.
   const double t = time.count();
-  auto it = std::lower_bound(dominances_.begin(), dominances_.end(), t - 3.0, [](const Dominance& d, double x) { return d.centre < x; });
   double total = 0.0;
   for (const auto& g : groups_)
     if (channels[g.begin].group == "viseme")
       for (std::size_t c = g.begin; c < g.end; ++c) weights[c] = 0.0f;
   thread_local std::vector<std::pair<std::size_t, double>> contributions;
   contributions.clear();
-  for (; it != dominances_.end() && it->centre <= t + 3.0; ++it) {
-    const double offset = t - it->centre;
-    const double d = it->alpha * std::exp(-(offset < 0 ? it->theta_before : it->theta_after) * std::abs(offset));
+  for (auto [it, end] = dominances_near(t); it != end; ++it) {
+    const double d = dominance_at(*it, t);
     contributions.emplace_back(it->channel, d);
     total += d;
   }
@@ -179,11 +188,9 @@ double Tracks::cohen_massaro_share(std::size_t channel, Seconds time) const {
   // As cohen_massaro_visemes, for one channel: its shares sum to 1 with the others', so eq. 5
   // leaves them as they are.
   const double t = time.count();
-  auto it = std::lower_bound(dominances_.begin(), dominances_.end(), t - 3.0, [](const Dominance& d, double x) { return d.centre < x; });
   double own = 0.0, total = 0.0;
-  for (; it != dominances_.end() && it->centre <= t + 3.0; ++it) {
-    const double offset = t - it->centre;
-    const double d = it->alpha * std::exp(-(offset < 0 ? it->theta_before : it->theta_after) * std::abs(offset));
+  for (auto [it, end] = dominances_near(t); it != end; ++it) {
+    const double d = dominance_at(*it, t);
     total += d;
     if (it->channel == channel) own += d;
   }

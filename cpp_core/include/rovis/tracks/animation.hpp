@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "rovis/coarticulation/timing.hpp"
@@ -89,6 +90,9 @@ class Tracks {
   };
   Model model_ = Model::Paper;
   std::vector<Dominance> dominances_;  // sorted by centre
+  // The dominances that reach `t`: beyond 3 s one is below e^-20 of any neighbour's.
+  std::pair<const Dominance*, const Dominance*> dominances_near(double t) const;
+  static double dominance_at(const Dominance& d, double t);
   void cohen_massaro_visemes(Seconds t, float* weights) const;
   double cohen_massaro_share(std::size_t channel, Seconds t) const;  // one viseme's weight
   // How many Cohen-Massaro peaks lie before `t`: the curves have a corner at each.
