@@ -80,7 +80,8 @@ class ROVIS_OT_generate(ActiveObjectOperator, bpy.types.Operator):
                 frame_start=settings.frame_start, density=settings.density,
                 preset=None if settings.preset == "AUTO" else settings.preset,
                 on_missing="skip" if settings.skip_missing else "error",
-                caption_mode="NONE" if settings.hide_text else settings.caption)
+                caption_mode="NONE" if settings.hide_text else settings.caption,
+                caption_display=settings.caption_display)
         except (ValueError, RuntimeError) as error:  # InputError and MappingError are ValueErrors
             message = str(error)
             if settings.hide_text and not self.text and hasattr(error, "line"):

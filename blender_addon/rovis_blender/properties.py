@@ -2,6 +2,7 @@
 import bpy
 
 from . import translations
+from .adapters import caption
 from .logic import mapping
 
 
@@ -48,8 +49,9 @@ class RoVisSettings(bpy.types.PropertyGroup):
                                          description="Warn about shape keys the rig lacks instead of stopping")
     caption: bpy.props.EnumProperty(name="Caption", items=(
         ("NONE", "None", "No caption"),
-        ("WORD", "Word", "The word being said, as a text object"),
-        ("SYLLABLE", "Syllable", "The syllable being said, as a text object")))
+        ("WORD", "Word", "The word being said, as written"),
+        ("SYLLABLE", "Syllable", "The syllable being said")))
+    caption_display: bpy.props.EnumProperty(name="Show as", items=caption.DISPLAYS)
 
     def spoken_text(self):
         if self.hide_text:

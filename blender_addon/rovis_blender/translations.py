@@ -1,7 +1,7 @@
 """The add-on's words in Romanian. Blender translates registered strings (bpy.app.translations)
-when its interface language has them; as of 3.4 and 5.0 Blender offers no Romanian at all, so
-the add-on's preferences also let the user pick Română for RoVis's own panel, and `tr` follows
-that choice (or a Romanian locale, should Blender gain one)."""
+when its interface language is Romanian: Debian's Blender 5.2 offers ro_RO, 3.4 and the official
+5.0 offer none. So the add-on's preferences also let the user pick Română for RoVis's own panel,
+and `tr` follows that choice, else Blender's language."""
 import bpy
 
 # ("*", English) -> Romanian. Operator and property names, panel labels, the usual messages.
@@ -15,6 +15,7 @@ ROMANIAN = {
     "Transparency": "Transparență", "Cut-away": "Secțiune", "Caption": "Subtitrare", "None": "Niciuna",
     "Word": "Cuvânt", "Syllable": "Silabă", "Name": "Nume", "Detail": "Detaliu",
     "Fill from Preset": "Completează din model", "Mapping Table": "Tabelul de corespondență", "Mask Emotions": "Mascează emoțiile", "Channel": "Canal", "Shape key": "Cheie de formă", "Weight": "Pondere",
+    "Overlay": "Suprapus", "Text object": "Obiect text", "Show as": "Afișare",
 }
 translations_dict = {"ro_RO": {("*", en): ro for en, ro in ROMANIAN.items()}}
 translations_dict["ro_RO"].update({("Operator", en): ro for en, ro in ROMANIAN.items()})

@@ -82,6 +82,7 @@ class VIEW3D_PT_rovis(SidebarPanel, bpy.types.Panel):
         row = layout.row()
         row.enabled = not settings.hide_text  # a hidden text never shows, captions included
         row.prop(settings, "caption", text=tr("Caption"))
+        row.prop(settings, "caption_display", text="")
 
 
 class VIEW3D_PT_rovis_mapping(SidebarPanel, bpy.types.Panel):

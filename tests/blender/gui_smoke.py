@@ -1,5 +1,6 @@
 """The add-on in a real Blender window (under Xvfb): install the zip, open the RoVis tab, draw
-the panel, Add the head and Generate from the panel's operators, undo it, take a screenshot.
+the panel, Add the head and Generate from the panel's operators, see the caption overlay drawn,
+undo it, take a screenshot.
 
     xvfb-run -a -s "-screen 0 1280x1024x24" blender --factory-startup --python tests/blender/gui_smoke.py -- --zip Z --out DIR
 
@@ -88,6 +89,10 @@ def run():
         bpy.context.scene.frame_set(20)
         bpy.ops.view3d.view_selected()
         bpy.ops.wm.redraw_timer(type="DRAW_WIN_SWAP", iterations=2)
+        caption = sys.modules[ADDON + ".adapters.caption"]
+        said, _ = caption.caption_now(bpy.context.scene)
+        if not said or caption.last_drawn != said:
+            raise RuntimeError(f"the caption overlay drew {caption.last_drawn!r} at frame 20, not {said!r}")
         shot = os.path.join(options.out, "rovis_panel.png")
         bpy.ops.screen.screenshot(filepath=shot)
         if not os.path.isfile(shot):

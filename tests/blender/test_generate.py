@@ -222,9 +222,9 @@ def test_hidden_text_is_never_shown_not_even_in_an_error(head):
     settings.hide_text = False
 
 
-def test_word_captions_follow_the_frame(head):
+def test_word_captions_follow_the_frame_as_a_text_object(head):
     settings = bpy.context.scene.rovis
-    settings.text, settings.caption = "Bună ziua!", "WORD"
+    settings.text, settings.caption, settings.caption_display = "Bună ziua!", "WORD", "OBJECT"
     bpy.context.view_layer.objects.active = head
     assert bpy.ops.rovis.generate() == {"FINISHED"}
     caption = bpy.data.objects["RoVis Caption"]
@@ -233,6 +233,23 @@ def test_word_captions_follow_the_frame(head):
         bpy.context.scene.frame_set(frame)
         seen.add(caption.data.body)
     assert {"Bună", "ziua"} <= seen
+    settings.caption, settings.caption_display = "NONE", "OVERLAY"
+
+
+def test_syllable_captions_as_an_overlay_add_no_object(addon, head):
+    caption = importlib.import_module(addon.__name__ + ".adapters.caption")
+    settings = bpy.context.scene.rovis
+    settings.text, settings.caption, settings.caption_display = "Bună ziua!", "SYLLABLE", "OVERLAY"
+    bpy.context.view_layer.objects.active = head
+    assert bpy.ops.rovis.generate() == {"FINISHED"}
+    assert "RoVis Caption" not in bpy.data.objects, "the overlay is drawn, not an object"
+    seen = set()
+    for frame in range(1, 40):
+        bpy.context.scene.frame_set(frame)
+        text, display = caption.caption_now(bpy.context.scene)
+        assert display == "OVERLAY"
+        seen.add(text)
+    assert {"bu", "nă", "zi", "ua"} <= seen, seen
     settings.caption = "NONE"
 
 
@@ -261,7 +278,7 @@ def test_an_objects_own_mapping_table_replaces_the_preset(api, core, evaluated):
 
 
 def test_the_panel_speaks_romanian_when_chosen(addon):
-    # Blender itself offers no Romanian interface (3.4, 5.0): RoVis's preference picks it.
+    # Blender 3.4 and 5.0 offer no Romanian interface: RoVis's preference picks it there.
     translations = importlib.import_module(addon.__name__ + ".translations")
     prefs = bpy.context.preferences.addons[addon.__name__].preferences
     prefs.language = "ro"
@@ -271,6 +288,22 @@ def test_the_panel_speaks_romanian_when_chosen(addon):
     finally:
         prefs.language = "BLENDER"
     assert translations.tr("Generate", "en") == "Generate"
+
+
+@pytest.mark.skipif("ro_RO" not in bpy.app.translations.locales,
+                    reason="this Blender has no Romanian interface (3.4 and 5.0 do not; Debian's 5.2 does)")
+def test_the_panel_follows_blenders_romanian_interface(addon):
+    translations = importlib.import_module(addon.__name__ + ".translations")
+    view = bpy.context.preferences.view
+    before = view.language
+    view.language = "ro_RO"
+    try:
+        assert bpy.app.translations.locale == "ro_RO"
+        assert translations.tr("Generate", "BLENDER") == "Generează"
+        # Blender's own translation machinery has RoVis's words too (operator names, menus).
+        assert bpy.app.translations.pgettext_iface("Mask Emotions") == "Mascează emoțiile"
+    finally:
+        view.language = before
 
 
 def test_preview_slows_playback_and_the_speed_comes_back(addon, head):

@@ -103,3 +103,15 @@ def test_emotion_masks_keep_the_lips_speaking_while_the_brows_follow(head, evalu
             assert drift < 0.0005, f"{emotion} moves {name} by {drift * 1000:.2f} mm during speech"
         brow = np.linalg.norm(landmark(head, "landmark.brow.L", alone) - landmark(head, "landmark.brow.L", rest))
         assert brow > 0.001, f"{emotion} moves the brow"
+
+
+def test_the_cut_away_section_stays_on_the_masked_lips(head, api, evaluated):
+    section = bpy.data.objects["RoVis Head.section"]
+    assert section.data.shape_keys.key_blocks["emotion.vesel"].vertex_group == "rovis.mask.emotion.vesel"
+    api.set_cutaway(head, True)
+    for obj in (head, section):
+        for block in obj.data.shape_keys.key_blocks[1:]:
+            block.value = {"viseme.u": 1.0, "emotion.vesel": 1.0}.get(block.name, 0.0)
+    skin, cut = evaluated(head), evaluated(section)
+    gaps = np.array([np.linalg.norm(skin - p, axis=1).min() for p in cut])
+    assert gaps.max() < 1e-5, f"the section leaves the skin by {gaps.max() * 1000:.3f} mm"

@@ -1,4 +1,5 @@
-"""The caption text object, kept in step with the frame by a handler."""
+"""Captions for lip-reading practice, kept in step with the frame: drawn over the 3D View
+(an overlay, never rendered) or as a text object (rendered, exported)."""
 import json
 
 import bpy
@@ -8,40 +9,80 @@ from ..logic import caption as logic
 
 OBJECT = "RoVis Caption"
 PROPERTY = "rovis_caption"
+DISPLAYS = (("OVERLAY", "Overlay", "Drawn over the 3D View while it plays; not rendered"),
+            ("OBJECT", "Text object", "A text object under the head, in renders and exports"))
+_overlay = None
+last_drawn = ""  # what the overlay drew last, for the GUI test
 
 
-def set_caption(scene, entries, frame_start, fps, anchor=None):
-    """Stores the caption timeline on the scene and makes sure its text object exists."""
+def set_caption(scene, entries, frame_start, fps, display="OVERLAY", anchor=None):
+    """Stores the caption timeline on the scene; as an OBJECT it also makes sure the text
+    object exists."""
     if not entries:
         scene.pop(PROPERTY, None)
-        obj = bpy.data.objects.get(OBJECT)
-        if obj is not None:
-            obj.data.body = ""
+        update(scene)
         return None
-    scene[PROPERTY] = json.dumps({"start": frame_start, "fps": fps, "entries": entries})
+    scene[PROPERTY] = json.dumps({"start": frame_start, "fps": fps, "display": display, "entries": entries})
     obj = bpy.data.objects.get(OBJECT)
-    if obj is None:
-        obj = bpy.data.objects.new(OBJECT, bpy.data.curves.new(OBJECT, "FONT"))
-        obj.data.size, obj.data.align_x = 0.03, "CENTER"
-        obj.rotation_euler = (1.5708, 0.0, 0.0)  # upright, facing the front view
-        if anchor is not None:
-            obj.location = anchor.matrix_world.translation + type(anchor.location)((0.0, -0.14, -0.19))
-    if obj.name not in scene.collection.all_objects:
-        scene.collection.objects.link(obj)
+    if display == "OBJECT":
+        if obj is None:
+            obj = bpy.data.objects.new(OBJECT, bpy.data.curves.new(OBJECT, "FONT"))
+            obj.data.size, obj.data.align_x = 0.03, "CENTER"
+            obj.rotation_euler = (1.5708, 0.0, 0.0)  # upright, facing the front view
+            if anchor is not None:
+                obj.location = anchor.matrix_world.translation + type(anchor.location)((0.0, -0.14, -0.19))
+        if obj.name not in scene.collection.all_objects:
+            scene.collection.objects.link(obj)
     update(scene)
     return obj
 
 
-def update(scene, *_):
+def caption_now(scene):
+    """(the caption at the scene's frame, its display), or ('', None) without one."""
     stored = scene.get(PROPERTY)
-    obj = bpy.data.objects.get(OBJECT)
-    if not stored or obj is None:
-        return
+    if not stored:
+        return "", None
     data = json.loads(stored)
     seconds = (scene.frame_current - data["start"]) / data["fps"]
-    text = logic.caption_at([tuple(e) for e in data["entries"]], seconds)
-    if obj.data.body != text:
-        obj.data.body = text
+    return logic.caption_at([tuple(e) for e in data["entries"]], seconds), data.get("display", "OBJECT")
+
+
+def update(scene, *_):
+    text, display = caption_now(scene)
+    obj = bpy.data.objects.get(OBJECT)
+    if obj is not None and obj.type == "FONT":
+        body = text if display == "OBJECT" else ""
+        if obj.data.body != body:
+            obj.data.body = body
+
+
+def draw_overlay():
+    """Draws the caption at the bottom centre of the 3D View, large, with a shadow."""
+    global last_drawn
+    import blf
+
+    context = bpy.context
+    text, display = caption_now(context.scene)
+    if display != "OVERLAY" or not text:
+        last_drawn = ""
+        return
+    region = context.region
+    scale = context.preferences.system.ui_scale
+    font = 0
+    size = round(36 * scale)
+    if bpy.app.version < (4, 0, 0):
+        blf.size(font, size, 72)
+    else:
+        blf.size(font, size)
+    width, _ = blf.dimensions(font, text)
+    blf.enable(font, blf.SHADOW)
+    blf.shadow(font, 5, 0.0, 0.0, 0.0, 0.9)
+    blf.shadow_offset(font, 2, -2)
+    blf.color(font, 1.0, 1.0, 1.0, 1.0)
+    blf.position(font, (region.width - width) / 2, 48 * scale, 0)
+    blf.draw(font, text)
+    blf.disable(font, blf.SHADOW)
+    last_drawn = text
 
 
 @persistent
@@ -50,10 +91,17 @@ def on_frame_change(scene, *args):
 
 
 def register():
+    global _overlay
     if on_frame_change not in bpy.app.handlers.frame_change_post:
         bpy.app.handlers.frame_change_post.append(on_frame_change)
+    if _overlay is None:
+        _overlay = bpy.types.SpaceView3D.draw_handler_add(draw_overlay, (), "WINDOW", "POST_PIXEL")
 
 
 def unregister():
+    global _overlay
     if on_frame_change in bpy.app.handlers.frame_change_post:
         bpy.app.handlers.frame_change_post.remove(on_frame_change)
+    if _overlay is not None:
+        bpy.types.SpaceView3D.draw_handler_remove(_overlay, "WINDOW")
+        _overlay = None

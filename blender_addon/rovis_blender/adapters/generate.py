@@ -18,7 +18,7 @@ def animated_objects(obj):
 
 def generate(obj, text, *, rate=1.0, syllables_per_second=0.0, model="paper", emotion_intensity=1.0, blinks=True, seed=1,
              fps=None, frame_start=None, density="bezier", tolerance=0.01, preset=None, on_missing="error",
-             caption_mode="NONE"):
+             caption_mode="NONE", caption_display="OVERLAY"):
     """Animates `obj` saying `text`. Everything is worked out first; Blender data changes only
     when it all succeeded. Raises the core's InputError (with line:column) for bad text,
     MappingError for a rig that lacks keys, ValueError for bad settings. Returns a summary."""
@@ -40,6 +40,8 @@ def generate(obj, text, *, rate=1.0, syllables_per_second=0.0, model="paper", em
     mapped = mapping.resolve(chosen, tracks.channels, keys_by_object, on_missing)
     plans = keyplan.plan_curves(tracks, mapped, settings, fit_samples=core.fit_samples)
     captions = caption.caption_timeline(tracks, text, caption_mode)
+    if caption_display not in {d[0] for d in caption_object.DISPLAYS}:
+        raise ValueError(f"caption_display must be OVERLAY or OBJECT, not {caption_display!r}")
     window_manager = bpy.context.window_manager
     window_manager.progress_begin(0, len(objects))
     try:
@@ -48,7 +50,7 @@ def generate(obj, text, *, rate=1.0, syllables_per_second=0.0, model="paper", em
             window_manager.progress_update(step + 1)
     finally:
         window_manager.progress_end()
-    caption_object.set_caption(scene, captions, settings.frame_start, settings.fps, anchor=obj)
+    caption_object.set_caption(scene, captions, settings.frame_start, settings.fps, caption_display, anchor=obj)
     result = keyplan.summary(tracks, mapped, plans, settings)
     scene.frame_end = max(scene.frame_end, int(result["frame_end"]))
     return result

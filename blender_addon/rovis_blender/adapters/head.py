@@ -15,7 +15,8 @@ def _material(slot):
     material = bpy.data.materials.new(name)
     material.diffuse_color = (*look.color, 1.0)  # Workbench's material colour
     material.roughness = look.roughness
-    material.use_nodes = True
+    if bpy.app.version < (5, 0):  # 5.x materials always use nodes
+        material.use_nodes = True
     bsdf = material.node_tree.nodes.get("Principled BSDF")
     if bsdf is not None:
         bsdf.inputs["Base Color"].default_value = (*look.color, 1.0)
@@ -72,10 +73,11 @@ def add_head(name=logic.HEAD_NAME, level=1, collection=None):
     collection = collection or bpy.context.collection
     objects = [_mesh_object(part, logic.part_object_name(name, part["name"]), collection) for part in parts]
     head = objects[0]
-    set_emotion_masks(head, part=parts[0])
+    masked = set_emotion_masks(head, part=parts[0])
     for child, part in zip(objects[1:], parts[1:]):
         child.parent = head
         if part["name"] == logic.SECTION_PART:
+            _copy_masks(head, parts[0]["positions"], child, part["positions"], masked)
             child.hide_viewport = child.hide_render = True
     head["rovis_head"] = 1  # marks the bundled head for the views and the add-on
     return head
@@ -121,6 +123,27 @@ def set_emotion_masks(obj, seed_group=logic.UPPER_FACE_GROUP, part=None, prefix=
         block.vertex_group = name
         masked.append(block.name)
     return masked
+
+
+def _copy_masks(head, head_positions, section, section_positions, keys):
+    """The section is the head's mid-sagittal profile: each of its vertices is one of the head's.
+    Its emotion keys get the head's masks at those vertices, so the cut face stays on the lips."""
+    head_positions = np.asarray(head_positions, dtype=np.float32)
+    source = [int(np.argmin(((head_positions - p) ** 2).sum(axis=1))) for p in np.asarray(section_positions)]
+    weights = np.zeros(len(head.data.vertices), dtype=np.float32)
+    blocks = section.data.shape_keys.key_blocks
+    for key in keys:
+        group = head.vertex_groups[logic.mask_group_name(key)]
+        weights[:] = 0.0
+        for v in head.data.vertices:
+            for g in v.groups:
+                if g.group == group.index:
+                    weights[v.index] = g.weight
+        mask = section.vertex_groups.new(name=group.name)
+        for i, v in enumerate(source):
+            if weights[v] > 0.0:
+                mask.add([i], float(weights[v]), "REPLACE")
+        blocks[key].vertex_group = group.name
 
 
 def head_parts(head):
