@@ -8,6 +8,7 @@
 
 #include "rovis/core/version.hpp"
 #include "rovis/io/json_export.hpp"
+#include "rovis/io/moho_export.hpp"
 #include "rovis/phonology/phonemize.hpp"
 
 namespace {
@@ -22,10 +23,11 @@ constexpr std::string_view kUsage =
     "                       input<TAB>syl-la-bles<TAB>IPA segments separated by spaces\n"
     "                       (--json: one JSON object per line with classes, spans, events)\n"
     "  tracks [--fps N] [--rate R | --syllables-per-second S] [--model paper|cohen-massaro]\n"
-    "         [--format json|csv]\n"
+    "         [--format json|csv|moho]\n"
     "         [--sample | --keys [--tolerance T]] [TEXT]\n"
     "                       the tracks of TEXT (or stdin): samples at N fps (default 24), or\n"
-    "                       Bezier keys within T (default 0.01); JSON schema in docs/tracks.md\n"
+    "                       Bezier keys within T (default 0.01); moho: Papagayo's MohoSwitch1\n"
+    "                       mouths, one per frame change; schemas in docs/tracks.md\n"
     "\n"
     "options:\n"
     "  -h, --help     show this help and exit\n"
@@ -99,7 +101,8 @@ int tracks_command(int argc, char** argv) {
       have_text = true;
     }
   }
-  if (format != "json" && format != "csv") throw std::invalid_argument("--format is json or csv");
+  if (format != "json" && format != "csv" && format != "moho") throw std::invalid_argument("--format is json, csv or moho");
+  if (keys && format == "moho") throw std::invalid_argument("--format moho draws one mouth per frame: it takes --fps, not --keys");
   if (!have_text) {
     std::string line;
     while (std::getline(std::cin, line)) text += line + '\n';
@@ -110,14 +113,16 @@ int tracks_command(int argc, char** argv) {
   settings.model = rovis::parse_model(model);
   settings.syllables_per_second = syllables_per_second;
   const rovis::Tracks t = rovis::animate(u, settings);
-  if (keys && format != "json") throw std::invalid_argument("--keys writes JSON only");
   std::string out;
   if (keys) {
     if (!(fps > 0.0)) throw rovis::Error("fps must be positive");
-    out = rovis::animation_keys_to_json(t, u, rovis::fit_keys(t, tolerance), fps) + "\n";
+    const rovis::KeySet k = rovis::fit_keys(t, tolerance);
+    out = format == "json" ? rovis::animation_keys_to_json(t, u, k, fps) + "\n" : rovis::animation_keys_to_csv(t, k, fps);
   } else {
     const rovis::SampledTracks s = t.sample(fps);
-    out = format == "json" ? rovis::animation_to_json(t, u, s) + "\n" : rovis::animation_to_csv(s);
+    if (format == "json") out = rovis::animation_to_json(t, u, s) + "\n";
+    else if (format == "csv") out = rovis::animation_to_csv(s);
+    else out = rovis::animation_to_moho_switch(t.channels, s);
   }
   std::fwrite(out.data(), 1, out.size(), stdout);
   return 0;

@@ -2,7 +2,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cstdio>
+#include <set>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "rovis/io/json_export.hpp"
+#include "rovis/io/moho_export.hpp"
 
 namespace rovis {
 namespace {
@@ -24,6 +33,153 @@ TEST(LettersToJson, KeepsRomanianLettersAndSpans) {
   EXPECT_EQ(doc[1]["letter"], "ă");
   EXPECT_EQ(doc[1]["begin"], 1);
   EXPECT_EQ(doc[1]["end"], 2);
+}
+
+// What a user of each format reads: the first fields or line say which format and version.
+TEST(AnimationExport, JsonStartsWithFormatAndVersion) {
+  const Utterance u = phonemize("mama");
+  const Tracks t = animate(u);
+  for (const std::string& text : {animation_to_json(t, u, t.sample(24.0)), animation_keys_to_json(t, u, fit_keys(t), 24.0)}) {
+    const auto doc = nlohmann::ordered_json::parse(text);
+    auto field = doc.begin();
+    EXPECT_EQ(field.key(), "format");
+    EXPECT_EQ(*field, "rovis.tracks");
+    ++field;
+    EXPECT_EQ(field.key(), "version");
+    EXPECT_EQ(*field, 1);
+  }
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+TEST(AnimationExport, CsvStartsWithAVersionComment) {
+  const Tracks t = animate(phonemize("apa"));
+  const auto lines = lines_of(animation_to_csv(t.sample(29.97)));
+  ASSERT_GE(lines.size(), 3u);
+  EXPECT_EQ(lines[0], "# rovis.tracks 1, fps 29.97");
+  EXPECT_TRUE(lines[1].starts_with("time,viseme.sil,"));
+  EXPECT_EQ(lines.size(), 2 + t.sample(29.97).frame_count);
+}
+
+TEST(AnimationExport, KeysCsvHasOneRowPerKeyInSeconds) {
+  const Tracks t = animate(phonemize("apa"));
+  const KeySet keys = fit_keys(t);
+  const auto lines = lines_of(animation_keys_to_csv(t, keys, 24.0));
+  ASSERT_EQ(lines.size(), 2 + keys.key_count);
+  EXPECT_EQ(lines[0], "# rovis.tracks 1, fps 24");
+  EXPECT_EQ(lines[1], "channel,time,value,left_time,left_value,right_time,right_value");
+  std::size_t row = 2;
+  for (const auto& ck : keys.channels)
+    for (const Key& k : ck.keys) {
+      std::istringstream fields(lines[row++]);
+      std::string name;
+      std::getline(fields, name, ',');
+      EXPECT_EQ(name, t.channels[ck.channel].name);
+      for (const double expected : {k.time, k.value, k.left_time, k.left_value, k.right_time, k.right_value}) {
+        std::string field;
+        std::getline(fields, field, ',');
+        EXPECT_NEAR(std::stod(field), expected, 1e-9) << lines[row - 1];
+      }
+    }
+}
+
+// A MohoSwitch1 file as (frame, mouth) pairs; fails the test on a line of another shape.
+std::vector<std::pair<int, std::string>> switches(const std::string& text) {
+  const auto lines = lines_of(text);
+  EXPECT_FALSE(lines.empty());
+  if (lines.empty()) return {};
+  EXPECT_EQ(lines[0], "MohoSwitch1");
+  std::vector<std::pair<int, std::string>> out;
+  for (std::size_t k = 1; k < lines.size(); ++k) {
+    char mouth[16] = {};
+    int frame = 0, consumed = 0;
+    const bool parsed = std::sscanf(lines[k].c_str(), "%d %15s%n", &frame, mouth, &consumed) == 2;
+    EXPECT_TRUE(parsed && static_cast<std::size_t>(consumed) == lines[k].size()) << "line " << k << ": " << lines[k];
+    out.emplace_back(frame, mouth);
+  }
+  return out;
+}
+
+std::string moho_of(std::string_view text, double fps = 24.0) {
+  const Tracks t = animate(phonemize(text));
+  return animation_to_moho_switch(t.channels, t.sample(fps));
+}
+
+TEST(MohoSwitch, MamaClosesTheLipsThenOpensThemTwice) {
+  const auto s = switches(moho_of("mama"));
+  std::vector<std::string> mouths;
+  for (const auto& [frame, mouth] : s)
+    if (mouth != "rest") mouths.push_back(mouth);
+  EXPECT_EQ(mouths, (std::vector<std::string>{"MBP", "AI", "MBP", "AI"}));
+  ASSERT_FALSE(s.empty());
+  EXPECT_EQ(s.front().first, 1);
+  EXPECT_EQ(s.back().second, "rest");  // the mouth closes after the last a, not left open
+}
+
+TEST(MohoSwitch, FramesIncreaseAndEveryMouthIsPapagayos) {
+  const std::set<std::string> papagayo{"AI", "E", "O", "U", "etc", "FV", "L", "MBP", "WQ", "rest"};
+  const Tracks t = animate(phonemize("Bună ziua! Fă-mi o floare, te rog. Ce mai faci?"));
+  const auto s = switches(animation_to_moho_switch(t.channels, t.sample(30.0)));
+  ASSERT_GT(s.size(), 10u);
+  EXPECT_EQ(s.front().first, 1);
+  std::set<std::string> seen;
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    EXPECT_TRUE(papagayo.contains(s[k].second)) << s[k].second;
+    seen.insert(s[k].second);
+    if (k == 0) continue;
+    EXPECT_GT(s[k].first, s[k - 1].first);
+    EXPECT_NE(s[k].second, s[k - 1].second) << "a line where the mouth did not change, frame " << s[k].first;
+  }
+  EXPECT_LE(s.back().first, static_cast<int>(t.sample(30.0).frame_count) + 1);
+  for (const char* mouth : {"MBP", "FV", "O", "L", "AI", "E", "rest"}) EXPECT_TRUE(seen.contains(mouth)) << mouth;
+}
+
+TEST(MohoSwitch, FollowsTheFrameRate) {
+  const auto at24 = switches(moho_of("Bună ziua!", 24.0)), at48 = switches(moho_of("Bună ziua!", 48.0));
+  ASSERT_FALSE(at24.empty());
+  ASSERT_FALSE(at48.empty());
+  EXPECT_NEAR(at48.back().first - 1, 2 * (at24.back().first - 1), 2);
+}
+
+// The rule itself on hand-made weights: strongest viseme, rest below 0.1, tongue ignored.
+TEST(MohoSwitch, StrongestVisemeWinsAndFaintOnesRest) {
+  const std::vector<Channel> channels{{"viseme.a", "viseme", ""}, {"viseme.p_b_m", "viseme", ""}, {"tongue.rest", "tongue", ""}};
+  SampledTracks s{24.0, {"viseme.a", "viseme.p_b_m", "tongue.rest"}, 6, {}};
+  s.weights = {0.09f, 0.0f, 1.0f,  // too faint: rest, whatever the tongue does
+               0.11f, 0.0f, 0.0f,  // AI
+               0.3f, 0.5f, 1.0f,   // MBP
+               0.3f, 0.5f, 1.0f,   // unchanged: no line
+               0.5f, 0.5f, 0.0f,   // a tie goes to the first channel: AI
+               0.2f, 0.0f, 0.0f};  // still AI; then the closing rest
+  EXPECT_EQ(animation_to_moho_switch(channels, s), "MohoSwitch1\n1 rest\n2 AI\n3 MBP\n5 AI\n7 rest\n");
+  EXPECT_THROW(animation_to_moho_switch(std::span(channels).first(2), s), Error);
+}
+
+TEST(MohoMouths, EveryVisemeOfTheInventoryHasAPapagayoMouth) {
+  const std::set<std::string_view> papagayo{"AI", "E", "O", "U", "etc", "FV", "L", "MBP", "WQ", "rest"};
+  std::set<std::string_view> used;
+  std::size_t visemes = 0;
+  for (const Channel& c : Inventory::romanian().channels()) {
+    if (c.group != "viseme") continue;
+    ++visemes;
+    std::string_view mouth;
+    EXPECT_NO_THROW(mouth = moho_mouth(c.name)) << c.name;
+    EXPECT_TRUE(papagayo.contains(mouth)) << c.name << " -> " << mouth;
+    used.insert(mouth);
+  }
+  EXPECT_EQ(visemes, 25u);
+  EXPECT_EQ(used, papagayo);  // every drawing of the set is reachable
+  EXPECT_EQ(moho_mouth("viseme.p_b_m"), "MBP");
+  EXPECT_EQ(moho_mouth("viseme.f_v"), "FV");
+  EXPECT_EQ(moho_mouth("viseme.sil"), "rest");
+  EXPECT_EQ(moho_mouth("viseme.a"), "AI");
+  EXPECT_EQ(moho_mouth("viseme.l"), "L");
+  EXPECT_THROW(moho_mouth("tongue.rest"), Error);
 }
 
 }  // namespace

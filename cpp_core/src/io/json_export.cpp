@@ -97,6 +97,22 @@ nlohmann::ordered_json timeline_json(const Tracks& t, const Utterance& u) {
   return {{"words", std::move(words)}, {"syllables", std::move(syllables)}, {"phonemes", std::move(phonemes)}};
 }
 
+// Both JSON forms: identification first, then the channels (samples or keys) and the timeline.
+std::string animation_document(const Tracks& t, const Utterance& u, double fps, nlohmann::ordered_json channels) {
+  const nlohmann::ordered_json doc{{"format", std::string(kTracksFormat)}, {"version", kTracksVersion}, {"fps", fps},
+                                   {"duration", t.duration.count()}, {"channels", std::move(channels)},
+                                   {"timeline", timeline_json(t, u)}, {"diagnostics", diagnostics_json(t.diagnostics)}};
+  return doc.dump();
+}
+
+// "# rovis.tracks 1, fps 24": readers skip lines that start with '#'.
+std::string csv_version_line(double fps) {
+  char line[64];
+  std::snprintf(line, sizeof line, "# %.*s %d, fps %g\n", static_cast<int>(kTracksFormat.size()), kTracksFormat.data(),
+                kTracksVersion, fps);
+  return line;
+}
+
 }  // namespace
 
 std::string animation_to_json(const Tracks& t, const Utterance& u, const SampledTracks& s) {
@@ -107,9 +123,7 @@ std::string animation_to_json(const Tracks& t, const Utterance& u, const Sampled
     for (std::size_t f = 0; f < s.frame_count; ++f) samples.push_back(s.at(f, c));
     channels.push_back({{"name", t.channels[c].name}, {"group", t.channels[c].group}, {"samples", std::move(samples)}});
   }
-  const ordered_json doc{{"fps", s.fps}, {"duration", t.duration.count()}, {"channels", std::move(channels)},
-                         {"timeline", timeline_json(t, u)}, {"diagnostics", diagnostics_json(t.diagnostics)}};
-  return doc.dump();
+  return animation_document(t, u, s.fps, std::move(channels));
 }
 
 std::string animation_keys_to_json(const Tracks& t, const Utterance& u, const KeySet& keys, double fps) {
@@ -121,25 +135,41 @@ std::string animation_keys_to_json(const Tracks& t, const Utterance& u, const Ke
       list.push_back({{"time", k.time}, {"value", k.value}, {"left", {k.left_time, k.left_value}}, {"right", {k.right_time, k.right_value}}});
     channels.push_back({{"name", t.channels[ck.channel].name}, {"group", t.channels[ck.channel].group}, {"keys", std::move(list)}});
   }
-  const ordered_json doc{{"fps", fps}, {"duration", t.duration.count()}, {"channels", std::move(channels)},
-                         {"timeline", timeline_json(t, u)}, {"diagnostics", diagnostics_json(t.diagnostics)}};
-  return doc.dump();
+  return animation_document(t, u, fps, std::move(channels));
 }
 
 std::string animation_to_csv(const SampledTracks& s) {
-  std::string out = "time";
-  for (const auto& c : s.channels) out += "," + c;
-  out += "\n";
+  std::string out = csv_version_line(s.fps);
+  out.append("time");
+  for (const auto& c : s.channels) out.append(1, ',').append(c);
+  out.append(1, '\n');
   char number[32];
   for (std::size_t f = 0; f < s.frame_count; ++f) {
     std::snprintf(number, sizeof number, "%.6g", static_cast<double>(f) / s.fps);
-    out += number;
+    out.append(number);
     for (std::size_t c = 0; c < s.channels.size(); ++c) {
       std::snprintf(number, sizeof number, ",%.5g", static_cast<double>(s.at(f, c)));
-      out += number;
+      out.append(number);
     }
-    out += "\n";
+    out.append(1, '\n');
   }
+  return out;
+}
+
+std::string animation_keys_to_csv(const Tracks& t, const KeySet& keys, double fps) {
+  std::string out = csv_version_line(fps);
+  out.append("channel,time,value,left_time,left_value,right_time,right_value\n");
+  char number[32];
+  for (const auto& ck : keys.channels)
+    for (const Key& k : ck.keys) {
+      out.append(t.channels[ck.channel].name);
+      for (const double x : {k.time, k.value, k.left_time, k.left_value, k.right_time, k.right_value}) {
+        // Ten digits: the handles keep the fit's precision, far below the 0.01 tolerance.
+        std::snprintf(number, sizeof number, ",%.10g", x);
+        out.append(number);
+      }
+      out.append(1, '\n');
+    }
   return out;
 }
 
