@@ -18,9 +18,12 @@ def plot_word(axes, word, fps=500.0):
     tracks = rovis.animate(word, blinks=False)
     weights = tracks.sample(fps)
     times = np.arange(weights.shape[0]) / fps
-    for index, (name, group) in enumerate(zip(tracks.channels, tracks.groups)):
-        if group == "viseme" and weights[:, index].max() > 0.02:
-            axes.plot(times, weights[:, index], label=name.removeprefix("viseme."))
+    colours = plt.get_cmap("tab20").colors  # the default cycle repeats after 10 visemes
+    shown = [i for i, (name, group) in enumerate(zip(tracks.channels, tracks.groups))
+             if group == "viseme" and weights[:, i].max() > 0.02]
+    for n, index in enumerate(shown):
+        axes.plot(times, weights[:, index], color=colours[n % len(colours)],
+                  label=tracks.channels[index].removeprefix("viseme."))
     utterance = rovis.phonemize(word)
     for index, start, end in tracks.phonemes:
         axes.text((start + end) / 2, 1.04, utterance.phonemes[index].ipa, ha="center", fontsize=9)

@@ -46,13 +46,18 @@ set_tests_properties(python.example_plot_dominance PROPERTIES LABELS python
 # harness once per lane: a deliberately failing test must turn the run red (expect_failure.py
 # checks both the non-zero exit and that the failure was that assertion, inside Blender).
 set(addon_tests "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_addon.py" "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_head.py"
-  "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_generate.py")
+  "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_generate.py" "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_export.py")
 set(failing_test "${CMAKE_CURRENT_SOURCE_DIR}/blender/selfcheck/test_deliberate_failure.py")
 set(expect_failure ${Python_EXECUTABLE} "${CMAKE_CURRENT_SOURCE_DIR}/blender/expect_failure.py" --)
 
+# HOST: the lane runs on this machine, where the glTF checks in node (scripts/bootstrap's npm
+# tools) must run; the sid chroot has no node and skips them.
 function(rovis_blender_lane label)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "COMMAND" ${ARGN})
+  cmake_parse_arguments(ARG "HOST" "TIMEOUT" "COMMAND" ${ARGN})
   add_test(NAME ${label}.addon COMMAND ${ARG_COMMAND} ${addon_tests})
+  if(ARG_HOST)
+    set_tests_properties(${label}.addon PROPERTIES ENVIRONMENT "ROVIS_REQUIRE_NODE=1")
+  endif()
   add_test(NAME ${label}.harness-fails-on-assertion COMMAND ${expect_failure} ${ARG_COMMAND} "${failing_test}")
   set_tests_properties(${label}.addon ${label}.harness-fails-on-assertion PROPERTIES
     LABELS ${label} TIMEOUT ${ARG_TIMEOUT} RUN_SERIAL TRUE)
@@ -60,7 +65,7 @@ endfunction()
 
 find_program(ROVIS_BLENDER blender DOC "Blender 3.4 for the blender lane")
 if(ROVIS_BLENDER)
-  rovis_blender_lane(blender TIMEOUT 300 COMMAND ${Python_EXECUTABLE}
+  rovis_blender_lane(blender HOST TIMEOUT 300 COMMAND ${Python_EXECUTABLE}
     "${CMAKE_CURRENT_SOURCE_DIR}/blender/run_lane.py" --blender "${ROVIS_BLENDER}"
     --zip "${ROVIS_ADDON_ZIP}" --install addon)
   # The panel in a real window: Xvfb gives Blender a display.
@@ -80,4 +85,4 @@ rovis_blender_lane(blender5 TIMEOUT 2400 COMMAND "${PROJECT_SOURCE_DIR}/scripts/
 add_test(NAME blender5.gui-smoke COMMAND "${PROJECT_SOURCE_DIR}/scripts/lane-blender5" --gui)
 set_tests_properties(blender5.gui-smoke PROPERTIES LABELS blender5 TIMEOUT 2400 RUN_SERIAL TRUE
   PASS_REGULAR_EXPRESSION "gui_smoke: panel drawn")
-rovis_blender_lane(blender-official TIMEOUT 1800 COMMAND "${PROJECT_SOURCE_DIR}/scripts/lane-blender-official")
+rovis_blender_lane(blender-official HOST TIMEOUT 1800 COMMAND "${PROJECT_SOURCE_DIR}/scripts/lane-blender-official")

@@ -5,9 +5,11 @@
     rovis.set_transparency(head, 0.7)
     rovis.set_cutaway(head, True)
     summary = rovis.generate(head, "<vesel> Bună ziua! <vesel>", rate=0.8)
+    rovis.export_gltf(head, "/tmp/hello.glb")   # also export_fbx
     rovis.clear(head)
 """
+from .adapters.export import export_fbx, export_gltf
 from .adapters.generate import clear, generate
 from .adapters.head import add_head, head_parts, set_cutaway, set_emotion_masks, set_transparency
 
-__all__ = ["add_head", "clear", "generate", "head_parts", "set_cutaway", "set_emotion_masks", "set_transparency"]
+__all__ = ["add_head", "clear", "export_fbx", "export_gltf", "generate", "head_parts", "set_cutaway", "set_emotion_masks", "set_transparency"]

@@ -1,5 +1,6 @@
 """Operators: thin Blender adapters over rovis_blender.logic. Nothing escapes execute()."""
 import bpy
+from bpy_extras.io_utils import ExportHelper
 
 from . import logic, native
 
@@ -202,6 +203,63 @@ class ROVIS_OT_emotion_masks(ActiveObjectOperator, bpy.types.Operator):
         return {"FINISHED"}
 
 
+class RoVisExport:
+    """File ▸ Export of the active character (the head with its parts, or a rig) and its animation."""
+
+    bl_options = {"REGISTER"}
+    check_extension = True
+
+    @classmethod
+    def poll(cls, context):
+        return context.active_object is not None and context.active_object.type == "MESH"
+
+    def execute(self, context):
+        from .adapters import export
+
+        obj = context.active_object
+        while obj.parent is not None and obj.parent.get("rovis_head"):  # a part of the head: the head
+            obj = obj.parent
+        try:
+            summary = self.export(export, obj)
+        except (ValueError, RuntimeError, OSError) as error:
+            self.report({"ERROR"}, str(error))
+            return {"CANCELLED"}
+        self.report({"INFO"}, f"RoVis: wrote {summary['path']} ({summary['bytes'] / 1e6:.1f} MB, "
+                              f"{summary['shape_keys']} shape keys) in {summary['seconds']:.1f} s")
+        return {"FINISHED"}
+
+
+class ROVIS_OT_export_gltf(RoVisExport, ExportHelper, bpy.types.Operator):
+    """Export the character with its RoVis animation as glTF 2.0, emotion masks baked into the morph targets"""
+
+    bl_idname = "rovis.export_gltf"
+    bl_label = "RoVis glTF (.glb)"
+    filename_ext = ".glb"
+    filter_glob: bpy.props.StringProperty(default="*.glb;*.gltf", options={"HIDDEN"})
+    morph_normals: bpy.props.BoolProperty(name="Morph normals", default=True,
+                                          description="Normals for every target: better shading, a bigger file")
+
+    def export(self, export, obj):
+        return export.export_gltf(obj, self.filepath, morph_normals=self.morph_normals)
+
+
+class ROVIS_OT_export_fbx(RoVisExport, ExportHelper, bpy.types.Operator):
+    """Export the character with its RoVis animation as FBX (shape-key animation baked per frame, masks baked)"""
+
+    bl_idname = "rovis.export_fbx"
+    bl_label = "RoVis FBX (.fbx)"
+    filename_ext = ".fbx"
+    filter_glob: bpy.props.StringProperty(default="*.fbx", options={"HIDDEN"})
+
+    def export(self, export, obj):
+        return export.export_fbx(obj, self.filepath)
+
+
+def draw_export_menu(self, context):
+    self.layout.operator(ROVIS_OT_export_gltf.bl_idname)
+    self.layout.operator(ROVIS_OT_export_fbx.bl_idname)
+
+
 def draw_add_menu(self, context):
     self.layout.operator(ROVIS_OT_add_head.bl_idname, icon="MONKEY")
 
@@ -231,5 +289,6 @@ properties = {
 }
 
 classes = (ROVIS_OT_describe_text, ROVIS_OT_add_head, ROVIS_OT_generate, ROVIS_OT_clear, ROVIS_OT_preview,
-           ROVIS_OT_mapping_fill, ROVIS_OT_mapping_edit, ROVIS_OT_emotion_masks)
-menus = ((bpy.types.VIEW3D_MT_mesh_add, draw_add_menu),)
+           ROVIS_OT_mapping_fill, ROVIS_OT_mapping_edit, ROVIS_OT_emotion_masks, ROVIS_OT_export_gltf,
+           ROVIS_OT_export_fbx)
+menus = ((bpy.types.VIEW3D_MT_mesh_add, draw_add_menu), (bpy.types.TOPBAR_MT_file_export, draw_export_menu))

@@ -33,3 +33,20 @@ def evaluated():
             obj.evaluated_get(depsgraph).to_mesh_clear()
 
     return positions
+
+
+@pytest.fixture(scope="session")
+def core(addon):
+    """The add-on's native core (the `rovis` module)."""
+    return addon.native.require_core()
+
+
+@pytest.fixture
+def head(api):
+    """A new empty scene at 24 fps from frame 1, with the bundled head, "RoVis Head"."""
+    import bpy
+
+    bpy.ops.wm.read_homefile(use_empty=True)
+    scene = bpy.context.scene
+    scene.render.fps, scene.render.fps_base, scene.frame_start = 24, 1.0, 1
+    return api.add_head(name="RoVis Head")

@@ -15,19 +15,6 @@ ARKIT_KEYS = ["jawOpen", "mouthClose", "mouthFunnel", "mouthPucker", "mouthPress
               "cheekSquintLeft", "cheekSquintRight", "noseSneerLeft", "noseSneerRight", "tongueOut"]
 
 
-@pytest.fixture
-def core(addon):
-    return addon.native.require_core()
-
-
-@pytest.fixture
-def head(api):
-    bpy.ops.wm.read_homefile(use_empty=True)
-    bpy.context.scene.render.fps = 24
-    bpy.context.scene.frame_start = 1
-    return api.add_head()
-
-
 def arkit_mesh(names=ARKIT_KEYS):
     """A small grid whose every key moves its vertices its own way, so that mixes are visible."""
     bpy.ops.mesh.primitive_grid_add(x_subdivisions=6, y_subdivisions=6)
@@ -233,6 +220,8 @@ def test_word_captions_follow_the_frame_as_a_text_object(head):
         bpy.context.scene.frame_set(frame)
         seen.add(caption.data.body)
     assert {"Bună", "ziua"} <= seen
+    # Blender 3.4's built-in font lacks ă ș ț: the caption uses one that has them, packed.
+    assert caption.data.font.filepath.endswith(".ttf") and caption.data.font.packed_file is not None
     settings.caption, settings.caption_display = "NONE", "OVERLAY"
 
 

@@ -5,12 +5,6 @@ import numpy as np
 import pytest
 
 
-@pytest.fixture
-def head(api):
-    bpy.ops.wm.read_homefile(use_empty=True)
-    return api.add_head(name="RoVis Head")
-
-
 def landmark(obj, name, positions):
     group = obj.vertex_groups[name].index
     members = [v.index for v in obj.data.vertices if any(g.group == group for g in v.groups)]

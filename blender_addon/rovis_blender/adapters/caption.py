@@ -1,6 +1,7 @@
 """Captions for lip-reading practice, kept in step with the frame: drawn over the 3D View
 (an overlay, never rendered) or as a text object (rendered, exported)."""
 import json
+import os
 
 import bpy
 from bpy.app.handlers import persistent
@@ -13,6 +14,27 @@ DISPLAYS = (("OVERLAY", "Overlay", "Drawn over the 3D View while it plays; not r
             ("OBJECT", "Text object", "A text object under the head, in renders and exports"))
 _overlay = None
 last_drawn = ""  # what the overlay drew last, for the GUI test
+
+
+# Blender 3.4's built-in font has no ă, ș, ț: "Bună" would read "Bun". DejaVu has them.
+FONT_FILES = ("/usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf", "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf")
+
+
+def romanian_font():
+    """A font with the Romanian letters, packed into the .blend; None if this system has none."""
+    for path in FONT_FILES:
+        if os.path.isfile(path):
+            font = bpy.data.fonts.load(path, check_existing=True)
+            if font.packed_file is None:
+                font.pack()
+            return font
+    return None
+
+
+def _material():
+    material = bpy.data.materials.get(OBJECT) or bpy.data.materials.new(OBJECT)
+    material.diffuse_color = (0.02, 0.02, 0.03, 1.0)  # dark: it reads over skin and background alike
+    return material
 
 
 def set_caption(scene, entries, frame_start, fps, display="OVERLAY", anchor=None):
@@ -28,6 +50,10 @@ def set_caption(scene, entries, frame_start, fps, display="OVERLAY", anchor=None
         if obj is None:
             obj = bpy.data.objects.new(OBJECT, bpy.data.curves.new(OBJECT, "FONT"))
             obj.data.size, obj.data.align_x = 0.03, "CENTER"
+            font = romanian_font()
+            if font is not None:
+                obj.data.font = font
+            obj.data.materials.append(_material())
             obj.rotation_euler = (1.5708, 0.0, 0.0)  # upright, facing the front view
             if anchor is not None:
                 obj.location = anchor.matrix_world.translation + type(anchor.location)((0.0, -0.14, -0.19))

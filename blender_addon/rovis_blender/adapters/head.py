@@ -3,6 +3,7 @@ import bpy
 import numpy as np
 
 from .. import native
+from .vertex_groups import group_weights, set_group
 from ..logic import head as logic
 
 
@@ -101,12 +102,7 @@ def set_emotion_masks(obj, seed_group=logic.UPPER_FACE_GROUP, part=None, prefix=
         obj.data.loops.foreach_get("vertex_index", corners)
     else:
         positions, sizes, corners = part["positions"], part["face_sizes"], part["face_vertices"]
-    seed = np.zeros(n, dtype=np.float32)
-    group = obj.vertex_groups[seed_group].index
-    for v in obj.data.vertices:
-        for g in v.groups:
-            if g.group == group:
-                seed[v.index] = g.weight
+    seed = group_weights(obj, [seed_group])[seed_group]
     masked = []
     for block in obj.data.shape_keys.key_blocks[1:]:
         if not (block.name in keys if keys is not None else block.name.startswith(prefix)):
@@ -114,13 +110,7 @@ def set_emotion_masks(obj, seed_group=logic.UPPER_FACE_GROUP, part=None, prefix=
         target = np.empty(n * 3, dtype=np.float32)
         block.data.foreach_get("co", target)
         weights = core.emotion_mask(positions, target.reshape(-1, 3), sizes.astype(np.uint32), corners.astype(np.uint32), seed)
-        name = logic.mask_group_name(block.name)
-        if name in obj.vertex_groups:
-            obj.vertex_groups.remove(obj.vertex_groups[name])
-        mask = obj.vertex_groups.new(name=name)
-        for weight in np.unique(weights[weights > 0]):
-            mask.add([int(v) for v in np.flatnonzero(weights == weight)], float(weight), "REPLACE")
-        block.vertex_group = name
+        block.vertex_group = set_group(obj, logic.mask_group_name(block.name), weights).name
         masked.append(block.name)
     return masked
 
@@ -130,20 +120,10 @@ def _copy_masks(head, head_positions, section, section_positions, keys):
     Its emotion keys get the head's masks at those vertices, so the cut face stays on the lips."""
     head_positions = np.asarray(head_positions, dtype=np.float32)
     source = [int(np.argmin(((head_positions - p) ** 2).sum(axis=1))) for p in np.asarray(section_positions)]
-    weights = np.zeros(len(head.data.vertices), dtype=np.float32)
-    blocks = section.data.shape_keys.key_blocks
-    for key in keys:
-        group = head.vertex_groups[logic.mask_group_name(key)]
-        weights[:] = 0.0
-        for v in head.data.vertices:
-            for g in v.groups:
-                if g.group == group.index:
-                    weights[v.index] = g.weight
-        mask = section.vertex_groups.new(name=group.name)
-        for i, v in enumerate(source):
-            if weights[v] > 0.0:
-                mask.add([i], float(weights[v]), "REPLACE")
-        blocks[key].vertex_group = group.name
+    names = {key: logic.mask_group_name(key) for key in keys}
+    masks = group_weights(head, names.values())
+    for key, name in names.items():
+        section.data.shape_keys.key_blocks[key].vertex_group = set_group(section, name, masks[name][source]).name
 
 
 def head_parts(head):

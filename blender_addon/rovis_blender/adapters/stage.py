@@ -1,0 +1,104 @@
+"""A scene ready to render a talking head: a camera on the face, three lights, the render
+settings for a clip (H.264 + AAC), and a guide sound in the sequencer."""
+import bpy
+from mathutils import Vector
+
+from .caption import OBJECT as CAPTION
+
+QUALITIES = ("workbench", "eevee")
+CAMERA = "RoVis Camera"
+
+
+def _world_box(objects):
+    corners = [o.matrix_world @ Vector(c) for o in objects for c in o.bound_box]
+    low = Vector([min(c[i] for c in corners) for i in range(3)])
+    high = Vector([max(c[i] for c in corners) for i in range(3)])
+    return low, high
+
+
+def _add(scene, name, data):
+    obj = bpy.data.objects.get(name)
+    if obj is None:
+        obj = bpy.data.objects.new(name, data)
+        scene.collection.objects.link(obj)
+    return obj
+
+
+def frame_the_face(scene, head, resolution=(640, 480)):
+    """A camera in front of the face (heads face -Y), framing it from the brows to the chin."""
+    low, high = _world_box([head])
+    centre = (low + high) / 2
+    height = high.z - low.z
+    camera = _add(scene, CAMERA, bpy.data.cameras.new(CAMERA))
+    camera.data.lens = 85
+    camera.data.sensor_fit = "AUTO"
+    # 85 mm on a 36 mm sensor, 4:3: 17.8 degrees tall. Frame about 0.7 of the head's height.
+    distance = 0.8 * height / 2 / 0.1566
+    target = Vector((centre.x, low.y, centre.z - 0.04 * height))
+    camera.location = target + Vector((0.0, -distance, 0.02 * height))
+    camera.rotation_euler = (target - camera.location).to_track_quat("-Z", "Y").to_euler()
+    scene.camera = camera
+    caption = bpy.data.objects.get(CAPTION)
+    if caption is not None:  # the caption rides with the camera, across the bottom of the frame
+        caption.parent = camera
+        caption.matrix_parent_inverse.identity()
+        caption.location, caption.rotation_euler = (0.0, -0.039, -0.3), (0.0, 0.0, 0.0)
+        caption.data.size = 0.0075
+    if scene.world is None:
+        scene.world = bpy.data.worlds.new("RoVis World")
+    scene.world.color = (0.16, 0.18, 0.21)  # Workbench renders the world's colour behind the head
+    for name, kind, energy, offset in (("RoVis Key Light", "AREA", 30.0, (-0.6, -1.0, 0.6)),
+                                       ("RoVis Fill Light", "AREA", 10.0, (0.8, -0.8, 0.1)),
+                                       ("RoVis Rim Light", "AREA", 15.0, (0.3, 0.9, 0.7))):
+        light = _add(scene, name, bpy.data.lights.new(name, kind))
+        light.data.energy = energy
+        light.data.size = 0.5
+        light.location = centre + Vector(offset) * height * 2.5
+        light.rotation_euler = (centre - light.location).to_track_quat("-Z", "Y").to_euler()
+    scene.render.resolution_x, scene.render.resolution_y = resolution
+    scene.render.resolution_percentage = 100
+    return camera
+
+
+def set_render(scene, path, quality="workbench"):
+    """Renders to `path` as an H.264 MP4 with AAC sound: Workbench (fast, clear shapes, about
+    0.2 s a frame at 640x480 here) or EEVEE (lit and shaded, about 2.5 s a frame without a GPU)."""
+    if quality not in QUALITIES:
+        raise ValueError(f"quality is one of {', '.join(QUALITIES)}, not {quality!r}")
+    render = scene.render
+    if quality == "workbench":
+        render.engine = "BLENDER_WORKBENCH"
+        shading = scene.display.shading
+        shading.light, shading.color_type = "STUDIO", "MATERIAL"
+        shading.show_specular_highlight = True
+        # Measured on 2 cores without a GPU: 5 samples and cavity 0.44 s a frame, FXAA alone 0.19 s.
+        shading.show_cavity = False
+        scene.display.render_aa = "FXAA"
+    else:
+        engines = {item.identifier for item in render.bl_rna.properties["engine"].enum_items}
+        render.engine = "BLENDER_EEVEE_NEXT" if "BLENDER_EEVEE_NEXT" in engines else "BLENDER_EEVEE"
+        scene.eevee.taa_render_samples = 16
+    scene.display_settings.display_device = "sRGB"
+    render.image_settings.file_format = "FFMPEG"
+    render.ffmpeg.format = "MPEG4"
+    render.ffmpeg.codec = "H264"
+    render.ffmpeg.constant_rate_factor = "MEDIUM"
+    render.ffmpeg.ffmpeg_preset = "GOOD"
+    render.ffmpeg.audio_codec = "AAC"
+    render.ffmpeg.audio_bitrate = 128
+    render.use_sequencer = True  # without it the clip's sound track is silent
+    render.use_file_extension = False
+    render.filepath = path
+
+
+def add_guide_sound(scene, path, frame_start, name="RoVis guide"):
+    """Puts `path` (a WAV) in the sequencer from `frame_start`, packed into the .blend, replacing
+    RoVis's earlier guide strip; the user's strips stay."""
+    editor = scene.sequence_editor or scene.sequence_editor_create()
+    strips = editor.strips if hasattr(editor, "strips") else editor.sequences  # 5.x renamed them
+    old = strips.get(name)
+    if old is not None:
+        strips.remove(old)
+    strip = strips.new_sound(name, path, channel=1, frame_start=int(frame_start))
+    strip.sound.pack()
+    return strip
