@@ -34,8 +34,10 @@ rovis_stage_library(io SOURCES src/io/json_export.cpp src/io/moho_export.cpp
   LINKS rovis::tracks rovis::phonology PRIVATE_LINKS nlohmann_json::nlohmann_json)
 
 if(ROVIS_BUILD_CLI)
-  add_executable(rovis_cli cli/main.cpp)
+  add_executable(rovis_cli cli/main.cpp cli/batch.cpp)
   set_target_properties(rovis_cli PROPERTIES OUTPUT_NAME rovis)
-  target_link_libraries(rovis_cli PRIVATE rovis::io)
+  target_link_libraries(rovis_cli PRIVATE rovis::io nlohmann_json::nlohmann_json)
+  # batch finds Blender's side (the add-on, scripts/batch_worker.py) in this checkout.
+  target_compile_definitions(rovis_cli PRIVATE ROVIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   rovis_set_warnings(rovis_cli)
 endif()

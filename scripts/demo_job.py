@@ -85,7 +85,6 @@ def main():
     steps.run("add-on", enable)
     from rovis_blender import api, native
     from rovis_blender.adapters import stage
-    from rovis_blender.logic import guide_audio
 
     core = native.require_core()
     try:
@@ -110,24 +109,13 @@ def main():
                                                       caption_display="OBJECT"))
     scene.frame_start = 1
     scene.frame_end = args.frames or math.ceil(summary["frame_end"]) + round(args.fps / 4)
-    steps.run("guide sound", lambda: guide_audio.speak(args.text, paths["guide.wav"], summary["duration"]),
-              paths["guide.wav"])
-    stage.add_guide_sound(scene, paths["guide.wav"], 1)
-    stage.frame_the_face(scene, obj)
-    stage.set_render(scene, paths["demo.mp4"], args.quality)
+    steps.run("stage, voice", lambda: stage.stage_clip(scene, obj, args.text, summary["duration"], paths["demo.mp4"],
+                                                      paths["guide.wav"], args.quality), paths["guide.wav"])
     steps.run("save .blend", lambda: bpy.ops.wm.save_as_mainfile(filepath=paths["demo.blend"]), paths["demo.blend"])
     steps.run("export .glb", lambda: api.export_gltf(obj, paths["demo.glb"]), paths["demo.glb"])
 
-    def render():
-        # Rendered under a temporary name, so that a stopped render leaves no broken clip.
-        partial = os.path.join(out, ".demo.partial.mp4")
-        scene.render.filepath = partial
-        bpy.ops.render.render(animation=True)
-        os.replace(partial, paths["demo.mp4"])
-        scene.render.filepath = paths["demo.mp4"]
-
     frames = scene.frame_end - scene.frame_start + 1
-    steps.run(f"render {frames} fr", render, paths["demo.mp4"])
+    steps.run(f"render {frames} fr", lambda: stage.render_clip(scene), paths["demo.mp4"])
 
     def curves():
         env = dict(os.environ, PYTHONPATH=os.path.join(args.addon_dir, "rovis_blender"))

@@ -68,6 +68,13 @@ if(ROVIS_BLENDER)
   rovis_blender_lane(blender HOST TIMEOUT 300 COMMAND ${Python_EXECUTABLE}
     "${CMAKE_CURRENT_SOURCE_DIR}/blender/run_lane.py" --blender "${ROVIS_BLENDER}"
     --zip "${ROVIS_ADDON_ZIP}" --install addon)
+  # rovis batch starts Blender 3.4 workers.
+  add_test(NAME blender.batch COMMAND ${pytest} "${CMAKE_CURRENT_SOURCE_DIR}/batch/test_batch.py")
+  set_tests_properties(blender.batch PROPERTIES LABELS blender TIMEOUT 900 RUN_SERIAL TRUE
+    ENVIRONMENT "ROVIS_CLI=$<TARGET_FILE:rovis_cli>;ROVIS_BLENDER=${ROVIS_BLENDER}")
+  # The README's first command on a short text, its outputs checked (ffprobe, volume, glTF).
+  add_test(NAME blender.demo COMMAND ${pytest} "${CMAKE_CURRENT_SOURCE_DIR}/demo/test_demo.py")
+  set_tests_properties(blender.demo PROPERTIES LABELS blender TIMEOUT 600 RUN_SERIAL TRUE)
   # The panel in a real window: Xvfb gives Blender a display.
   find_program(ROVIS_XVFB_RUN xvfb-run)
   if(ROVIS_XVFB_RUN)

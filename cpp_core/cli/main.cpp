@@ -6,6 +6,7 @@
 #include <string>
 #include <string_view>
 
+#include "batch.hpp"
 #include "rovis/core/version.hpp"
 #include "rovis/io/json_export.hpp"
 #include "rovis/io/moho_export.hpp"
@@ -150,11 +151,15 @@ int main(int argc, char** argv) {
       return phonemize_lines(json);
     }
     if (command == "tracks") return tracks_command(argc, argv);
+    if (command == "batch") return rovis::cli::batch_command(argc, argv);
   } catch (const std::invalid_argument& e) {  // bad options, also from std::stod
     std::fprintf(stderr, "rovis %.*s: %s\n", static_cast<int>(command.size()), command.data(), e.what());
     return 2;
   } catch (const rovis::Error& e) {  // unreadable text, bad settings, a broken data file
     std::fprintf(stderr, "rovis: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {  // batch: a file that cannot be written, Blender missing
+    std::fprintf(stderr, "rovis %.*s: %s\n", static_cast<int>(command.size()), command.data(), e.what());
     return 1;
   }
   if (!command.empty()) std::fprintf(stderr, "rovis: unknown command '%.*s'\n\n", static_cast<int>(command.size()), command.data());

@@ -87,6 +87,9 @@ def _write_atomically(path, write):
         write(temporary)
         if not os.path.isfile(temporary) or os.path.getsize(temporary) == 0:
             raise RuntimeError(f"Blender's exporter wrote nothing for {path}")
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(temporary, 0o666 & ~umask)  # mkstemp makes it private; a plain file is not
         os.replace(temporary, path)
     finally:
         if os.path.exists(temporary):

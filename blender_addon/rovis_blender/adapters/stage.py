@@ -102,3 +102,34 @@ def add_guide_sound(scene, path, frame_start, name="RoVis guide"):
     strip = strips.new_sound(name, path, channel=1, frame_start=int(frame_start))
     strip.sound.pack()
     return strip
+
+
+def stage_clip(scene, obj, text, duration, clip_path, sound_path, quality="workbench"):
+    """Everything a clip of `obj` saying `text` needs before rendering: the guide voice
+    (espeak-ng, stretched to `duration` s) in the sequencer, the camera and lights, the render
+    settings to `clip_path`."""
+    from ..logic import guide_audio
+
+    guide_audio.speak(text, sound_path, duration)
+    add_guide_sound(scene, sound_path, scene.frame_start)
+    frame_the_face(scene, obj)
+    set_render(scene, clip_path, quality)
+
+
+def render_clip(scene):
+    """Renders the scene's frame range to its clip, under a temporary name first, so that a
+    stopped render leaves no broken file where the clip belongs."""
+    import os
+
+    final = scene.render.filepath
+    folder, name = os.path.split(final)
+    partial = os.path.join(folder, f".{name}.partial.mp4")
+    scene.render.filepath = partial
+    try:
+        bpy.ops.render.render(animation=True)
+        os.replace(partial, final)
+    finally:
+        scene.render.filepath = final
+        if os.path.exists(partial):
+            os.remove(partial)
+    return final
