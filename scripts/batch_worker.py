@@ -3,7 +3,8 @@
 It reads clips from standard input, one JSON object per line ({"id", "text", "speaker",
 "glb", and "mp4" with --render}), animates each on the bundled head (or, with --rig, on the
 opened .blend's character: the object named as the speaker, else the active one, else the first
-with a known set of shape keys), exports the .glb and renders the .mp4, and answers each clip
+with a known set of shape keys), writes the .glb (the character's meshes are exported once; each
+clip adds only its weights) and renders the .mp4, and answers each clip
 with one line "rovis-batch: {json}" ({"id", "status": "done"|"failed", "error", "keys",
 "seconds"}). Everything else Blender prints goes to the batch's worker log. Ends at end of input.
 """
@@ -51,7 +52,7 @@ def main():
     sys.path.insert(0, options.addon_dir)
     addon_utils.enable("rovis_blender", default_set=True, handle_error=lambda error: (_ for _ in ()).throw(error))
     from rovis_blender import api
-    from rovis_blender.adapters import generate, stage
+    from rovis_blender.adapters import export, generate, stage
 
     scene = bpy.context.scene
     if options.rig:
@@ -64,6 +65,7 @@ def main():
         default = api.add_head()
         characters = {default.name: default}
     scene.render.fps, scene.render.fps_base = round(options.fps), round(options.fps) / options.fps
+    exporters = {}
     answer()
     for line in sys.stdin:
         clip = json.loads(line)
@@ -74,7 +76,9 @@ def main():
                 raise ValueError("the rig file has no object with shape keys that a RoVis preset fits")
             summary = api.generate(obj, clip["text"], density="frames", frame_start=1)
             scene.frame_start, scene.frame_end = 1, math.ceil(summary["frame_end"])
-            api.export_gltf(obj, clip["glb"], animation_name=clip["id"])
+            if obj.name not in exporters:  # the meshes once per character, then only weights
+                exporters[obj.name] = export.ClipExporter(obj)
+            exporters[obj.name].write(clip["glb"], clip["id"], scene.frame_start, scene.frame_end)
             if "mp4" in clip:
                 sound = os.path.join(os.path.dirname(clip["mp4"]), ".rovis-batch", clip["id"] + ".wav")
                 stage.stage_clip(scene, obj, clip["text"], summary["duration"], clip["mp4"], sound)

@@ -1,4 +1,5 @@
 """The add-on's bpy-free logic, with plain pytest and no Blender."""
+import numpy as np
 import pytest
 
 import rovis
@@ -156,3 +157,48 @@ def test_keys_that_mix_channels_are_fitted_sparse_within_the_tolerance():
         u = 1 - s
         value = u**3 * jaw.values[j] + 3 * u * u * s * jaw.right[j, 1] + 3 * u * s * s * jaw.left[j + 1, 1] + s**3 * jaw.values[j + 1]
         assert abs(value - mix[i]) <= 0.0101, x
+
+
+def _one_morphing_node():
+    """A glTF with one node whose mesh has two morph targets, and its BIN chunk."""
+    document = {"asset": {"version": "2.0"}, "buffers": [{"byteLength": 36}],
+                "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}],
+                "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}],
+                "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "targets": [{"POSITION": 0}, {"POSITION": 0}]}],
+                            "extras": {"targetNames": ["viseme.a", "viseme.o"]}}],
+                "nodes": [{"name": "Empty"}, {"name": "Head", "mesh": 0}]}
+    return document, bytes(36)
+
+
+def test_a_clips_weights_join_a_meshes_only_glb_as_its_one_animation():
+    from rovis_blender.logic import gltf
+
+    document, binary = _one_morphing_node()
+    assert gltf.target_names(document) == {1: ["viseme.a", "viseme.o"]}
+    times = np.array([1 / 24, 2 / 24, 3 / 24])
+    weights = np.array([[0.0, 1.0], [0.5, 0.5], [1.0, 0.0]])
+    new, blob = gltf.with_weights_animation(document, binary, "salut", times, {1: weights})
+    assert "animations" not in document, "the template is not changed"
+    read, read_blob = gltf.read_glb(gltf.write_glb(new, blob))
+    (animation,) = read["animations"]
+    assert animation["name"] == "salut" and animation["channels"] == [{"sampler": 0, "target": {"node": 1, "path": "weights"}}]
+    sampler = animation["samplers"][0]
+    moments, output = read["accessors"][sampler["input"]], read["accessors"][sampler["output"]]
+    assert moments["min"] == [pytest.approx(1 / 24)] and moments["max"] == [pytest.approx(3 / 24)]
+    view = read["bufferViews"][output["bufferView"]]
+    stored = np.frombuffer(read_blob, dtype=np.float32, count=output["count"], offset=view["byteOffset"])
+    assert np.allclose(stored.reshape(3, 2), weights) and view["byteOffset"] % 4 == 0
+    assert read["buffers"][0]["byteLength"] == len(read_blob) and len(read_blob) % 4 == 0
+
+
+def test_a_clip_cannot_join_a_glb_that_has_animations_or_the_wrong_number_of_frames():
+    from rovis_blender.logic import gltf
+
+    document, binary = _one_morphing_node()
+    with pytest.raises(ValueError, match="2 rows of weights for 3 times"):
+        gltf.with_weights_animation(document, binary, "x", [0.0, 0.1, 0.2], {1: np.zeros((2, 2))})
+    animated, blob = gltf.with_weights_animation(document, binary, "x", [0.0], {1: np.zeros((1, 2))})
+    with pytest.raises(ValueError, match="animations already"):
+        gltf.with_weights_animation(animated, blob, "y", [0.0], {1: np.zeros((1, 2))})
+    with pytest.raises(ValueError, match="not a glTF"):
+        gltf.read_glb(b"PK\3\4" + bytes(20))

@@ -7,6 +7,7 @@ import pathlib
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 CLI = os.environ.get("ROVIS_CLI", "build/bin/rovis")
@@ -51,8 +52,21 @@ def test_a_bad_line_fails_alone_and_a_rerun_skips_what_is_done(dialogue, tmp_pat
     assert (tracks["format"], tracks["version"], tracks["clip"]["text"]) == ("rovis.tracks", 1, "Bună ziua!")
     glb = Glb(str(out / "salut.glb"))
     assert [a["name"] for a in glb.json["animations"]] == ["salut"]
-    times, weights = glb.weights(glb.node_named("RoVis Head"))
-    assert times[-1] >= tracks["duration"] and weights.max() > 0.5
+    node = glb.node_named("RoVis Head")
+    times, weights = glb.weights(node)
+    assert times[-1] >= tracks["duration"]
+    # The clip's weights are the tracks of its .json: glTF time f/24 is frame f, sample f-1.
+    samples = {c["name"]: c["samples"] for c in tracks["channels"]}
+    for column, name in enumerate(glb.target_names(node)):
+        if name in samples:
+            frames = np.rint(times * 24).astype(int) - 1
+            inside = frames < len(samples[name])
+            expected = np.array(samples[name])[frames[inside]]
+            assert np.abs(weights[inside, column] - expected).max() < 1e-3, name
+    assert weights[:, glb.target_names(node).index("viseme.p_b_m")].max() > 0.5, "b closes the lips"
+    check = subprocess.run(["node", str(TOP / "tests" / "export" / "check_gltf.mjs"), str(out / "ploaie.glb")],
+                           capture_output=True, text=True, timeout=120)
+    assert check.returncode == 0 and json.loads(check.stdout)["errors"] == 0, check.stdout + check.stderr
 
     again = batch(dialogue, out, "--jobs", "2")
     assert again.returncode == 1 and "3 clips: 0 done, 2 skipped (done before), 1 failed" in again.stdout

@@ -61,6 +61,20 @@ def _attach(key, action, slot):
         strip.action_slot = slot
 
 
+def curves(obj):
+    """{shape key name: F-curve} of RoVis's action on `obj`'s shape keys."""
+    action = bpy.data.actions.get(action_name(obj))
+    if action is None:
+        return {}
+    if _slotted(action):
+        fcurves = [fc for layer in action.layers for strip in layer.strips for bag in strip.channelbags for fc in bag.fcurves]
+    else:
+        fcurves = action.fcurves
+    prefix, suffix = 'key_blocks["', '"].value'
+    return {fc.data_path[len(prefix):-len(suffix)]: fc for fc in fcurves
+            if fc.data_path.startswith(prefix) and fc.data_path.endswith(suffix)}
+
+
 def write_curves(obj, plans):
     """Replaces RoVis's F-curves on `obj`'s shape keys with `plans` (logic.keyplan.CurvePlan)."""
     key = obj.data.shape_keys

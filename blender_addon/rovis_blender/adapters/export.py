@@ -10,6 +10,8 @@ import time
 import bpy
 import numpy as np
 
+from ..logic import gltf
+from . import animation
 from .head import head_parts
 from .vertex_groups import group_weights
 
@@ -128,14 +130,14 @@ def _export(obj, path, write, atomic=True):
     return _summary(path, objects, started)
 
 
-def export_gltf(obj, path, *, animation_name="RoVis", morph_normals=True):
+def export_gltf(obj, path, *, animation_name="RoVis", morph_normals=True, animations=True):
     """Writes `obj` and its visible parts as glTF: `.glb` (binary) or `.gltf` (JSON + .bin),
     with morph targets and one animation of their `weights`, sampled at every frame. Its times
     are Blender's frames / fps (frame 1 is 1/fps). Returns a summary dict."""
     _require_exporter("EXPORT_SCENE_OT_gltf", "io_scene_gltf2")
     binary = not path.lower().endswith(".gltf")
     options = dict(export_format="GLB" if binary else "GLTF_SEPARATE", use_selection=True,
-                   export_morph=True, export_morph_normal=morph_normals, export_animations=True,
+                   export_morph=True, export_morph_normal=morph_normals, export_animations=animations,
                    export_force_sampling=True, export_optimize_animation_size=True)
     if "export_animation_mode" in bpy.ops.export_scene.gltf.get_rna_type().properties:  # 4.x, 5.x
         options.update(export_animation_mode="ACTIVE_ACTIONS", export_nla_strips_merged_animation_name=animation_name)
@@ -153,3 +155,51 @@ def export_fbx(obj, path):
                    bake_anim_use_all_actions=False, bake_anim_use_nla_strips=False, bake_anim_step=1.0,
                    bake_anim_simplify_factor=0.0, add_leaf_bones=False)
     return _export(obj, path, lambda temporary: bpy.ops.export_scene.fbx(filepath=temporary, **options))
+
+
+class ClipExporter:
+    """For many clips of one character (rovis batch): its meshes are exported once, without
+    animation, and each clip's .glb is that plus the clip's weights, sampled from RoVis's
+    F-curves at every frame with Blender's times (frame / fps), as export_gltf writes them."""
+
+    def __init__(self, obj, morph_normals=True):
+        self.obj = obj
+        with tempfile.TemporaryDirectory() as folder:
+            meshes = os.path.join(folder, "meshes.glb")
+            export_gltf(obj, meshes, morph_normals=morph_normals, animations=False)
+            with open(meshes, "rb") as f:
+                self.document, self.binary = gltf.read_glb(f.read())
+        self.nodes = {node.get("name"): i for i, node in enumerate(self.document["nodes"])}
+        self.targets = gltf.target_names(self.document)
+
+    def weights(self, obj, names, frames):
+        """[frame, target] weights of `obj`'s keys `names`: RoVis's curves, else the key's value."""
+        curves = animation.curves(obj)
+        blocks = obj.data.shape_keys.key_blocks
+        columns = []
+        for name in names:
+            block = blocks[name]
+            curve = curves.get(name)
+            values = [curve.evaluate(f) for f in frames] if curve is not None else [block.value] * len(frames)
+            columns.append(np.clip(values, block.slider_min, block.slider_max))  # as Blender evaluates keys
+        return np.column_stack(columns) if columns else np.zeros((len(frames), 0))
+
+    def write(self, path, name, frame_start, frame_end):
+        started = time.perf_counter()
+        scene = bpy.context.scene
+        frames = np.arange(int(frame_start), int(frame_end) + 1, dtype=np.float64)
+        weights = {}
+        objects = exported_objects(self.obj)
+        for obj in objects:
+            node = self.nodes.get(obj.name)
+            if node in self.targets:
+                weights[node] = self.weights(obj, self.targets[node], frames)
+        document, binary = gltf.with_weights_animation(self.document, self.binary, name,
+                                                       frames * scene.render.fps_base / scene.render.fps, weights)
+        data = gltf.write_glb(document, binary)
+
+        def write(target):
+            with open(target, "wb") as f:
+                f.write(data)
+
+        return _summary(_write_atomically(path, write), objects, started)
