@@ -13,22 +13,13 @@ import time
 
 import bpy
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "blender_addon"))
-from rovis_blender import api, native  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from blender_setup import api, new_scene_with_head, running_text  # noqa: E402
 from rovis_blender.adapters.export import exported_objects, masks_baked  # noqa: E402
 
-core = native.require_core()
-with open(os.path.join(HERE, "running_text.txt"), encoding="utf-8") as f:
-    sample = f.read().split()
-words = sample[:1]
-while core.animate(" ".join(words)).duration < 60.0:  # the first word that reaches a minute
-    words.append(sample[len(words) % len(sample)])
-text = " ".join(words)
-
-bpy.ops.wm.read_homefile(use_empty=True)
-bpy.context.scene.render.fps = 24
-head = api.add_head()
+text = running_text(60.0)
+words = text.split()
+head = new_scene_with_head()
 result = api.generate(head, text, frame_start=1)
 objects = exported_objects(head)
 keys = sum(len(o.data.shape_keys.key_blocks) - 1 for o in objects if o.data.shape_keys)

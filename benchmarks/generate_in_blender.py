@@ -10,22 +10,13 @@ import time
 
 import bpy
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "blender_addon"))
-from rovis_blender import api, native  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from blender_setup import api, core, new_scene_with_head, running_text  # noqa: E402
 
-core = native.require_core()
-with open(os.path.join(HERE, "running_text.txt"), encoding="utf-8") as f:
-    sample = f.read()
-text = sample
-while core.animate(text).duration < 600.0:
-    text += "\n" + sample
+text = running_text(600.0)
 seconds = core.animate(text).duration
 words = len(text.split())
-
-bpy.ops.wm.read_homefile(use_empty=True)
-bpy.context.scene.render.fps = 24
-head = api.add_head()
+head = new_scene_with_head()
 for density in ("bezier", "frames"):
     runs = []
     for _ in range(3):

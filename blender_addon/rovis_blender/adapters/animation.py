@@ -61,9 +61,9 @@ def _attach(key, action, slot):
         strip.action_slot = slot
 
 
-def curves(obj):
-    """{shape key name: F-curve} of RoVis's action on `obj`'s shape keys."""
-    action = bpy.data.actions.get(action_name(obj))
+def curves(obj, action=None):
+    """{shape key name: F-curve} of `action` (default: RoVis's) on `obj`'s shape keys."""
+    action = action or bpy.data.actions.get(action_name(obj))
     if action is None:
         return {}
     if _slotted(action):
@@ -73,6 +73,17 @@ def curves(obj):
     prefix, suffix = 'key_blocks["', '"].value'
     return {fc.data_path[len(prefix):-len(suffix)]: fc for fc in fcurves
             if fc.data_path.startswith(prefix) and fc.data_path.endswith(suffix)}
+
+
+def playing_curves(obj):
+    """{shape key name: the F-curve that plays it}: the shape keys' own action where it has the
+    key (it sits above RoVis's NLA track and replaces it), else RoVis's."""
+    playing = curves(obj)
+    key = obj.data.shape_keys
+    data = key.animation_data if key is not None else None
+    if data is not None and data.action is not None and data.action.name != action_name(obj):
+        playing.update(curves(obj, data.action))
+    return playing
 
 
 def write_curves(obj, plans):

@@ -3,6 +3,7 @@ animation. Blender's exporters ignore a shape key's vertex-group mask, so the em
 baked into the keys for the export and put back after it: the exported targets are what
 Blender shows. A file is written next to its destination and moved there only when complete."""
 import contextlib
+import math
 import os
 import tempfile
 import time
@@ -133,7 +134,9 @@ def _export(obj, path, write, atomic=True):
 def export_gltf(obj, path, *, animation_name="RoVis", morph_normals=True, animations=True):
     """Writes `obj` and its visible parts as glTF: `.glb` (binary) or `.gltf` (JSON + .bin),
     with morph targets and one animation of their `weights`, sampled at every frame. Its times
-    are Blender's frames / fps (frame 1 is 1/fps). Returns a summary dict."""
+    are Blender's frames / fps (frame 1 is 1/fps). When only shape keys animate, the weights are
+    sampled from their F-curves (the user's action where it keys a shape key, else RoVis's);
+    otherwise Blender's exporter samples the whole scene. Returns a summary dict."""
     _require_exporter("EXPORT_SCENE_OT_gltf", "io_scene_gltf2")
     binary = not path.lower().endswith(".gltf")
     options = dict(export_format="GLB" if binary else "GLTF_SEPARATE", use_selection=True,
@@ -143,8 +146,23 @@ def export_gltf(obj, path, *, animation_name="RoVis", morph_normals=True, animat
         options.update(export_animation_mode="ACTIVE_ACTIONS", export_nla_strips_merged_animation_name=animation_name)
     else:  # 3.x: the active actions merged into one animation
         options.update(export_nla_strips=False, export_nla_strips_merged_animation_name=animation_name)
+    if animations and binary and _only_shape_keys_animate(obj):
+        # Blender's exporter samples the animation by setting every frame (5-7 s a minute on
+        # 3.4): meshes alone, then the weights from the F-curves, is the same file in a fraction.
+        started = time.perf_counter()
+        exporter = ClipExporter(obj, morph_normals=morph_normals)
+        first, last = exporter.frame_range()
+        summary = exporter.write(path, animation_name, first, last)
+        summary["seconds"] = time.perf_counter() - started
+        return summary
     # A .gltf names its .bin, which a temporary name would leave behind: that one is written in place.
     return _export(obj, path, lambda target: bpy.ops.export_scene.gltf(filepath=target, **options), atomic=binary)
+
+
+def _only_shape_keys_animate(obj):
+    """True when nothing but shape keys moves: no object, armature or modifier animation."""
+    return all(o.animation_data is None or (o.animation_data.action is None and not o.animation_data.nla_tracks)
+               for o in exported_objects(obj))
 
 
 def export_fbx(obj, path):
@@ -158,9 +176,9 @@ def export_fbx(obj, path):
 
 
 class ClipExporter:
-    """For many clips of one character (rovis batch): its meshes are exported once, without
-    animation, and each clip's .glb is that plus the clip's weights, sampled from RoVis's
-    F-curves at every frame with Blender's times (frame / fps), as export_gltf writes them."""
+    """A character's meshes exported once, without animation; each .glb written from it is
+    those meshes plus one animation of the weights, sampled from the F-curves at every frame
+    with Blender's times (frame / fps). export_gltf writes one; rovis batch one per clip."""
 
     def __init__(self, obj, morph_normals=True):
         self.obj = obj
@@ -172,9 +190,19 @@ class ClipExporter:
         self.nodes = {node.get("name"): i for i, node in enumerate(self.document["nodes"])}
         self.targets = gltf.target_names(self.document)
 
+    def frame_range(self):
+        """The first and last frame that any exported shape key's curve keys (else the scene's)."""
+        ranges = [fc.range() for o in exported_objects(self.obj) if o.data.shape_keys is not None
+                  for fc in animation.playing_curves(o).values()]
+        if not ranges:
+            scene = bpy.context.scene
+            return scene.frame_start, scene.frame_end
+        return math.floor(min(r[0] for r in ranges)), math.ceil(max(r[1] for r in ranges))
+
     def weights(self, obj, names, frames):
-        """[frame, target] weights of `obj`'s keys `names`: RoVis's curves, else the key's value."""
-        curves = animation.curves(obj)
+        """[frame, target] weights of `obj`'s keys `names` as they play (the user's action over
+        RoVis's), else the key's value."""
+        curves = animation.playing_curves(obj)
         blocks = obj.data.shape_keys.key_blocks
         columns = []
         for name in names:
