@@ -145,3 +145,22 @@ def test_file_export_menu_runs_the_exporters(head, tmp_path):
     assert bpy.ops.rovis.export_fbx(filepath=str(tmp_path / "menu.fbx")) == {"FINISHED"}
     entries = [getattr(f, "__name__", "") for f in bpy.types.TOPBAR_MT_file_export._dyn_ui_initialize()]
     assert "draw_export_menu" in entries
+
+
+def test_the_glb_plays_the_users_hand_key_over_rovis(head, api, core, tmp_path):
+    block = head.data.shape_keys.key_blocks["viseme.a"]
+    block.value = 0.77
+    block.keyframe_insert("value", frame=10)  # the user's own action on the shape keys
+    api.generate(head, TEXT, density="frames", frame_start=1)
+    path = str(tmp_path / "clip.glb")
+    api.export_gltf(head, path)
+    glb = Glb(path)
+    node = glb.node_named("RoVis Head")
+    times, weights = glb.weights(node)
+    names = glb.target_names(node)
+    at_10 = int(np.argmin(np.abs(times - 10 / 24)))
+    assert weights[at_10, names.index("viseme.a")] == pytest.approx(0.77, abs=1e-6), "the user's key wins"
+    expected = core.animate(TEXT).weights_at(10 / 24 - 1 / 24)
+    channels = core.animate(TEXT).channels
+    o = names.index("viseme.p_b_m")
+    assert weights[at_10, o] == pytest.approx(expected[channels.index("viseme.p_b_m")], abs=1e-3), "RoVis plays the rest"
