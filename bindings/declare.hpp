@@ -7,4 +7,5 @@ void declare_text(pybind11::module_& m);    // normalize_text, classify_letters
 void declare_phonology(pybind11::module_& m);  // phonemize, Utterance, Word, Phoneme, Event
 void declare_tracks(pybind11::module_& m);  // Occurrence, dominance, Track, sample_tracks
 void declare_deform(pybind11::module_& m);  // blend_shapes
+void declare_circular(pybind11::module_& m);  // circular (volume-preserving) interpolation
 }  // namespace rovis::bindings

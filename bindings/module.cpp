@@ -13,4 +13,5 @@ PYBIND11_MODULE(_rovis, m) {
   rovis::bindings::declare_phonology(m);
   rovis::bindings::declare_tracks(m);
   rovis::bindings::declare_deform(m);
+  rovis::bindings::declare_circular(m);
 }

@@ -19,13 +19,13 @@ target_link_libraries(coarticulation_test PRIVATE rovis::phonology)
 target_sources(text_test PRIVATE cpp/markup_test.cpp)
 target_sources(phonology_test PRIVATE cpp/phonemize_test.cpp)
 # The bundled head; its key names are checked against the engine's channels.
-target_sources(deform_test PRIVATE cpp/head_test.cpp)
+target_sources(deform_test PRIVATE cpp/head_test.cpp cpp/circular_test.cpp)
 target_link_libraries(deform_test PRIVATE rovis::tracks)
 # The engine: timing, context rules and the tracks they make.
 target_sources(tracks_test PRIVATE cpp/engine_test.cpp)
 
 set(pytest ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider)
-foreach(file python/test_bindings.py python/test_cli.py addon/test_logic.py)
+foreach(file python/test_bindings.py python/test_cli.py python/test_circular.py addon/test_logic.py)
   get_filename_component(name "${file}" NAME_WE)
   add_test(NAME python.${name} COMMAND ${pytest} "${CMAKE_CURRENT_SOURCE_DIR}/${file}")
   set_tests_properties(python.${name} PROPERTIES LABELS python

@@ -3,6 +3,7 @@
 The public API of the native core. Import this package, never ``rovis._rovis`` directly.
 """
 from ._rovis import (
+    CircularKeys,
     DataError,
     Diagnostic,
     Error,
@@ -32,6 +33,7 @@ from ._rovis import (
 )
 
 __all__ = [
+    "CircularKeys",
     "DataError",
     "Diagnostic",
     "Error",

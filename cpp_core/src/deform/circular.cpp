@@ -1,0 +1,289 @@
+// Circular interpolation (rovis/deform/circular.hpp, docs/circular.md).
+#include "rovis/deform/circular.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <numbers>
+#include <string>
+#include <thread>
+
+#define GLM_ENABLE_EXPERIMENTAL  // glm::rotation (gtx): the shortest turn between two vectors
+#include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtx/quaternion.hpp>
+
+#include "head_anatomy.hpp"
+#include "rovis/core/error.hpp"
+
+namespace rovis {
+namespace {
+using glm::vec3;
+constexpr float kPi = std::numbers::pi_v<float>;
+
+// Below this turn an arc is a straight line to within 1e-5 of its chord: no arc is worth it.
+constexpr float kStraight = 1e-4f;
+// Normals that nearly oppose name no axis: from here to kOpposed the arc fades into a line.
+constexpr float kOpposing = 0.75f * kPi;
+constexpr float kOpposed = 0.95f * kPi;
+// A vertex normal whose faces' normals mostly cancel (|sum| / weights) says little about the turn.
+constexpr float kDoubtful = 0.15f;
+constexpr float kTrusted = 0.35f;
+
+// sin and cos of x in [-pi/2, pi/2] by their Taylor series (errors below 6e-8 and 7e-9):
+// branch-free, so that the evaluation loops vectorise, which the library's sinf does not.
+inline void half_angle_sincos(float x, float& s, float& c) {
+  const float x2 = x * x;
+  s = x * (1.0f + x2 * (-1.0f / 6 + x2 * (1.0f / 120 + x2 * (-1.0f / 5040 + x2 * (1.0f / 362880 - x2 / 39916800)))));
+  c = 1.0f + x2 * (-0.5f + x2 * (1.0f / 24 + x2 * (-1.0f / 720 + x2 * (1.0f / 40320 + x2 * (-1.0f / 3628800 + x2 / 479001600)))));
+}
+
+void require_faces(std::size_t vertices, std::span<const std::uint32_t> face_sizes, std::span<const std::uint32_t> face_vertices) {
+  std::size_t corners = 0;
+  for (std::uint32_t size : face_sizes) corners += size;
+  if (corners != face_vertices.size()) throw Error("face sizes add up to " + std::to_string(corners) + " corners, not " + std::to_string(face_vertices.size()));
+  for (std::uint32_t v : face_vertices)
+    if (v >= vertices) throw Error("a face names vertex " + std::to_string(v) + " of " + std::to_string(vertices));
+}
+
+float angle_between(vec3 a, vec3 b) {
+  const float len = glm::length(a) * glm::length(b);
+  return len > 0.0f ? std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b)) : 0.0f;
+}
+
+// One frame into SoA accumulators x, y, z (preset to the basis), for the vertices [first, last).
+void add_arcs(std::span<const ArcKey> keys, std::span<const float> weights, std::size_t first, std::size_t last,
+              float* x, float* y, float* z) {
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    const float w = weights[k];
+    if (w == 0.0f) continue;
+    const ArcKey& key = keys[k];
+    const float* angle = key.angle.data();
+    for (std::size_t v = first; v < last; ++v) {
+      // Half the turn, reduced to [-pi/2, pi/2] (a weight past 1 keeps going round the circle);
+      // only sin^2 and sin*cos of it are used, which a whole number of half turns leaves alone.
+      float half = 0.5f * w * angle[v];
+      const float t = half / kPi;
+      half -= static_cast<float>(static_cast<int>(t + (t >= 0.0f ? 0.5f : -0.5f))) * kPi;
+      float s, c;
+      half_angle_sincos(half, s, c);
+      const float cos_minus_one = -2.0f * s * s;  // cos(2h) - 1, exact near 0
+      const float sin_full = 2.0f * s * c;
+      const std::size_t i = v - first;
+      x[i] += key.arm_x[v] * cos_minus_one + key.tangent_x[v] * sin_full + w * key.line_x[v];
+      y[i] += key.arm_y[v] * cos_minus_one + key.tangent_y[v] * sin_full + w * key.line_y[v];
+      z[i] += key.arm_z[v] * cos_minus_one + key.tangent_z[v] * sin_full + w * key.line_z[v];
+    }
+  }
+}
+
+// One frame, all vertices, in blocks that stay in cache.
+void evaluate_frame(std::span<const glm::vec3> basis, std::span<const ArcKey> keys, std::span<const float> weights,
+                    glm::vec3* out) {
+  constexpr std::size_t kBlock = 1024;
+  float x[kBlock], y[kBlock], z[kBlock];
+  for (std::size_t first = 0; first < basis.size(); first += kBlock) {
+    const std::size_t last = std::min(basis.size(), first + kBlock);
+    for (std::size_t v = first; v < last; ++v) {
+      x[v - first] = basis[v].x;
+      y[v - first] = basis[v].y;
+      z[v - first] = basis[v].z;
+    }
+    add_arcs(keys, weights, first, last, x, y, z);
+    for (std::size_t v = first; v < last; ++v) out[v] = vec3(x[v - first], y[v - first], z[v - first]);
+  }
+}
+
+void require_keys(std::span<const glm::vec3> basis, std::span<const ArcKey> keys, std::size_t weights, std::size_t frames) {
+  for (const ArcKey& key : keys)
+    if (key.size() != basis.size()) throw Error("an arc key has " + std::to_string(key.size()) + " vertices, the basis " + std::to_string(basis.size()));
+  if (weights != frames * keys.size()) throw Error("expected " + std::to_string(frames * keys.size()) + " weights (frames x keys), got " + std::to_string(weights));
+}
+
+unsigned thread_count(unsigned wanted, std::size_t frames) {
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  return static_cast<unsigned>(std::clamp<std::size_t>(wanted == 0 ? cores : wanted, 1, std::max<std::size_t>(frames, 1)));
+}
+
+void bake_frames(std::span<const glm::vec3> basis, std::span<const ArcKey> keys, std::span<const float> weights,
+                 std::size_t frames, glm::vec3* out, unsigned threads) {
+  const std::size_t n = basis.size(), k = keys.size();
+  auto work = [&](unsigned t, unsigned count) {
+    for (std::size_t f = t; f < frames; f += count) evaluate_frame(basis, keys, weights.subspan(f * k, k), out + f * n);
+  };
+  const unsigned count = thread_count(threads, frames);
+  std::vector<std::jthread> pool;
+  for (unsigned t = 1; t < count; ++t) pool.emplace_back(work, t, count);
+  work(0, count);
+}
+std::vector<std::vector<std::uint32_t>> neighbours(std::size_t n, std::span<const std::uint32_t> face_sizes,
+                                                  std::span<const std::uint32_t> face_vertices) {
+  std::vector<std::vector<std::uint32_t>> ring(n);
+  std::size_t corner = 0;
+  for (std::uint32_t size : face_sizes) {
+    for (std::uint32_t i = 0; i < size; ++i) {
+      const std::uint32_t a = face_vertices[corner + i], b = face_vertices[corner + (i + 1) % size];
+      if (std::find(ring[a].begin(), ring[a].end(), b) == ring[a].end()) ring[a].push_back(b);
+      if (std::find(ring[b].begin(), ring[b].end(), a) == ring[b].end()) ring[b].push_back(a);
+    }
+    corner += size;
+  }
+  return ring;
+}
+
+// The turn about the target normal that best carries the one-ring's edges, once turned with
+// the normal, onto the target's: the mean of the edges' signed angles in the tangent plane,
+// weighted by their lengths there.
+float twist(std::span<const vec3> basis, std::span<const vec3> target, const std::vector<std::uint32_t>& ring,
+            std::size_t v, const glm::quat& turn, vec3 normal) {
+  float sine = 0.0f, cosine = 0.0f;
+  for (std::uint32_t u : ring) {
+    vec3 from = turn * (basis[u] - basis[v]), to = target[u] - target[v];
+    from -= glm::dot(from, normal) * normal;
+    to -= glm::dot(to, normal) * normal;
+    sine += glm::dot(glm::cross(from, to), normal);
+    cosine += glm::dot(from, to);
+  }
+  return sine == 0.0f && cosine == 0.0f ? 0.0f : std::atan2(sine, cosine);
+}
+}  // namespace
+
+VertexNormals vertex_normals(std::span<const glm::vec3> positions, std::span<const std::uint32_t> face_sizes,
+                             std::span<const std::uint32_t> face_vertices) {
+  require_faces(positions.size(), face_sizes, face_vertices);
+  std::vector<vec3> sum(positions.size(), vec3(0.0f));
+  std::vector<float> weight(positions.size(), 0.0f);
+  std::size_t corner = 0;
+  for (std::uint32_t size : face_sizes) {
+    const std::uint32_t* f = face_vertices.data() + corner;
+    corner += size;
+    if (size < 3) continue;
+    vec3 area_normal(0.0f);  // Newell's normal: twice the area, for any planar-ish polygon
+    for (std::uint32_t i = 0; i < size; ++i) area_normal += glm::cross(positions[f[i]], positions[f[(i + 1) % size]]);
+    const float area = 0.5f * glm::length(area_normal);
+    if (!(area > 0.0f)) continue;
+    const vec3 normal = area_normal / (2.0f * area);
+    for (std::uint32_t i = 0; i < size; ++i) {
+      const vec3& p = positions[f[i]];
+      const float corner_angle = angle_between(positions[f[(i + size - 1) % size]] - p, positions[f[(i + 1) % size]] - p);
+      sum[f[i]] += area * corner_angle * normal;
+      weight[f[i]] += area * corner_angle;
+    }
+  }
+  VertexNormals result;
+  result.normals.resize(positions.size(), vec3(0.0f));
+  result.confidence.resize(positions.size(), 0.0f);
+  for (std::size_t v = 0; v < positions.size(); ++v) {
+    const float length = glm::length(sum[v]);
+    if (weight[v] > 0.0f && length > 0.0f) {
+      result.normals[v] = sum[v] / length;
+      result.confidence[v] = std::min(1.0f, length / weight[v]);
+    }
+  }
+  return result;
+}
+
+ArcKey arc_key(std::span<const glm::vec3> basis, std::span<const glm::vec3> target,
+               std::span<const std::uint32_t> face_sizes, std::span<const std::uint32_t> face_vertices) {
+  if (basis.size() != target.size()) throw Error("the target has " + std::to_string(target.size()) + " vertices, the basis " + std::to_string(basis.size()));
+  const VertexNormals from = vertex_normals(basis, face_sizes, face_vertices);
+  const VertexNormals to = vertex_normals(target, face_sizes, face_vertices);
+  const std::size_t n = basis.size();
+  ArcKey key;
+  for (auto* column : {&key.angle, &key.arm_x, &key.arm_y, &key.arm_z, &key.tangent_x, &key.tangent_y, &key.tangent_z,
+                       &key.line_x, &key.line_y, &key.line_z, &key.linear_share})
+    column->assign(n, 0.0f);
+  const std::vector<std::vector<std::uint32_t>> ring = neighbours(n, face_sizes, face_vertices);
+  for (std::size_t v = 0; v < n; ++v) {
+    const vec3 d = target[v] - basis[v];
+    const vec3 n0 = from.normals[v], n1 = to.normals[v];
+    // The normal's turn misses any turn about the normal itself (a jaw's flat side faces along
+    // its hinge): the one-ring's edges supply that twist.
+    glm::quat turn(1.0f, 0.0f, 0.0f, 0.0f);
+    if (glm::dot(n0, n0) > 0.0f && glm::dot(n1, n1) > 0.0f) {
+      turn = glm::rotation(n0, n1);
+      turn = glm::angleAxis(twist(basis, target, ring[v], v, turn, n1), n1) * turn;
+    }
+    const float angle = 2.0f * std::atan2(glm::length(glm::vec3(turn.x, turn.y, turn.z)), std::abs(turn.w));
+    const vec3 cross = (turn.w < 0.0f ? -1.0f : 1.0f) * glm::vec3(turn.x, turn.y, turn.z);
+    // Share of the straight line: all of it for a tiny turn; fading in as the normals oppose
+    // (no axis), and where the faces round the vertex disagree so much that its normal means
+    // little (a spike, a fold: confidence under kDoubtful). A box's corner (0.58) keeps its arc.
+    const float doubt = 1.0f - head::smoothstep(kDoubtful, kTrusted, std::min(from.confidence[v], to.confidence[v]));
+    const float linear = angle < kStraight ? 1.0f : std::max(head::smoothstep(kOpposing, kOpposed, angle), doubt);
+    vec3 arm(0.0f), tangent(0.0f), line = d;
+    if (linear < 1.0f && glm::dot(d, d) > 0.0f) {
+      const vec3 axis = glm::normalize(cross);
+      const vec3 along = glm::dot(d, axis) * axis;  // the arc turns in the plane across the axis
+      const vec3 chord = d - along;
+      const float length = glm::length(chord);
+      if (length > 0.0f) {
+        // The circle through both ends whose arc between them turns by `angle` about `axis`:
+        // its centre is on the chord's bisector, on the axis-cross-chord side.
+        const vec3 across = glm::cross(axis, chord / length);
+        const float rise = 0.5f * length / std::tan(0.5f * angle);
+        const vec3 centre = basis[v] + 0.5f * chord + rise * across;
+        arm = (1.0f - linear) * (basis[v] - centre);
+        tangent = glm::cross(axis, arm);
+        line = (1.0f - linear) * along + linear * d;
+      }
+    }
+    key.angle[v] = angle;
+    key.arm_x[v] = arm.x, key.arm_y[v] = arm.y, key.arm_z[v] = arm.z;
+    key.tangent_x[v] = tangent.x, key.tangent_y[v] = tangent.y, key.tangent_z[v] = tangent.z;
+    key.line_x[v] = line.x, key.line_y[v] = line.y, key.line_z[v] = line.z;
+    key.linear_share[v] = linear;
+  }
+  return key;
+}
+
+void evaluate_circular(std::span<const glm::vec3> basis, std::span<const ArcKey> keys, std::span<const float> weights,
+                       std::span<glm::vec3> out) {
+  require_keys(basis, keys, weights.size(), 1);
+  if (out.size() != basis.size()) throw Error("the output has room for " + std::to_string(out.size()) + " vertices, not " + std::to_string(basis.size()));
+  evaluate_frame(basis, keys, weights, out.data());
+}
+
+void bake_circular(std::span<const glm::vec3> basis, std::span<const ArcKey> keys, std::span<const float> weights,
+                   std::span<glm::vec3> out, unsigned threads) {
+  const std::size_t frames = keys.empty() ? (basis.empty() ? 0 : out.size() / basis.size()) : weights.size() / keys.size();
+  require_keys(basis, keys, weights.size(), frames);
+  if (out.size() != frames * basis.size()) throw Error("the output has room for " + std::to_string(out.size()) + " positions, not frames x vertices = " + std::to_string(frames * basis.size()));
+  bake_frames(basis, keys, weights, frames, out.data(), threads);
+}
+
+void write_circular_pc2(const std::filesystem::path& path, std::span<const glm::vec3> basis,
+                        std::span<const ArcKey> keys, std::span<const float> weights, float start_frame,
+                        float sample_rate, unsigned threads) {
+  static_assert(std::endian::native == std::endian::little, "PC2 is little-endian");
+  const std::size_t frames = keys.empty() ? 0 : weights.size() / keys.size();
+  require_keys(basis, keys, weights.size(), frames);
+  const std::filesystem::path partial = path.string() + ".partial";
+  {
+    std::ofstream file(partial, std::ios::binary | std::ios::trunc);
+    if (!file) throw Error("cannot write " + partial.string());
+    char header[32] = "POINTCACHE2";
+    const std::int32_t version = 1, points = static_cast<std::int32_t>(basis.size()), samples = static_cast<std::int32_t>(frames);
+    std::memcpy(header + 12, &version, 4);
+    std::memcpy(header + 16, &points, 4);
+    std::memcpy(header + 20, &start_frame, 4);
+    std::memcpy(header + 24, &sample_rate, 4);
+    std::memcpy(header + 28, &samples, 4);
+    file.write(header, sizeof header);
+    // Blocks of frames: baked in parallel, written in order, memory bounded by the block.
+    const std::size_t block = std::max<std::size_t>(1, (64u << 20) / std::max<std::size_t>(1, basis.size() * sizeof(vec3)));
+    std::vector<vec3> buffer;
+    for (std::size_t first = 0; first < frames; first += block) {
+      const std::size_t count = std::min(block, frames - first);
+      buffer.resize(count * basis.size());
+      bake_frames(basis, keys, weights.subspan(first * keys.size(), count * keys.size()), count, buffer.data(), threads);
+      file.write(reinterpret_cast<const char*>(buffer.data()), static_cast<std::streamsize>(buffer.size() * sizeof(vec3)));
+    }
+    if (!file.flush()) throw Error("cannot write " + partial.string());
+  }
+  std::filesystem::rename(partial, path);
+}
+
+}  // namespace rovis
