@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "rovis/deform/blendshape.hpp"
+#include "rovis/deform/circular.hpp"
 #include "rovis/phonology/phonemize.hpp"
 #include "rovis/tracks/animation.hpp"
 #include "rovis/tracks/keys.hpp"
@@ -123,5 +124,28 @@ void BM_BlendShapes(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(rovis::blend_shapes(basis, targets, weights));
 }
 BENCHMARK(BM_BlendShapes)->Unit(benchmark::kMillisecond);
+
+// Circular interpolation: 50k vertices, 2 keys that turn every vertex, 60 frames into a buffer
+// that is reused (the cost of the arcs, not of fresh memory); Arg = threads.
+void BM_CircularBake(benchmark::State& state) {
+  constexpr std::size_t kVertices = 50000, kFrames = 60;
+  std::vector<glm::vec3> basis(kVertices);
+  for (std::size_t v = 0; v < kVertices; ++v) basis[v] = glm::vec3(0.001f * static_cast<float>(v % 100), 0.1f, 0.001f * static_cast<float>(v / 100));
+  rovis::ArcKey key;
+  for (auto* column : {&key.angle, &key.arm_x, &key.arm_y, &key.arm_z, &key.tangent_x, &key.tangent_y, &key.tangent_z,
+                       &key.line_x, &key.line_y, &key.line_z, &key.linear_share})
+    column->assign(kVertices, 0.01f);
+  key.angle.assign(kVertices, 0.7f);
+  const std::vector<rovis::ArcKey> keys = {key, key};
+  std::vector<float> weights(kFrames * 2);
+  for (std::size_t i = 0; i < weights.size(); ++i) weights[i] = static_cast<float>(i % 17) / 16.0f;
+  std::vector<glm::vec3> out(kFrames * kVertices);
+  for (auto _ : state) {
+    rovis::bake_circular(basis, keys, weights, out, static_cast<unsigned>(state.range(0)));
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(kFrames * kVertices * keys.size()));
+}
+BENCHMARK(BM_CircularBake)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
