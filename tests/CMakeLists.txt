@@ -46,7 +46,8 @@ set_tests_properties(python.example_plot_dominance PROPERTIES LABELS python
 # harness once per lane: a deliberately failing test must turn the run red (expect_failure.py
 # checks both the non-zero exit and that the failure was that assertion, inside Blender).
 set(addon_tests "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_addon.py" "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_head.py"
-  "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_generate.py" "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_export.py")
+  "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_generate.py" "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_export.py"
+  "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_circular.py")
 set(failing_test "${CMAKE_CURRENT_SOURCE_DIR}/blender/selfcheck/test_deliberate_failure.py")
 set(expect_failure ${Python_EXECUTABLE} "${CMAKE_CURRENT_SOURCE_DIR}/blender/expect_failure.py" --)
 

@@ -260,6 +260,45 @@ def draw_export_menu(self, context):
     self.layout.operator(ROVIS_OT_export_fbx.bl_idname)
 
 
+def circular_cache_path(obj):
+    """Where an object's circular bake goes: beside the .blend (relative, so it travels with
+    it), or in the temporary folder for an unsaved file."""
+    name = bpy.path.clean_name(obj.name)
+    if bpy.data.filepath:
+        return f"//rovis_cache/{name}.pc2"
+    import tempfile
+
+    return f"{tempfile.gettempdir()}/rovis_cache/{name}.pc2"
+
+
+class ROVIS_OT_bake_circular(ActiveObjectOperator, bpy.types.Operator):
+    """Bake the shape-key animation with circular (volume-keeping) arcs into a point cache played by a Mesh Cache modifier"""
+
+    bl_idname = "rovis.bake_circular"
+    bl_label = "Bake Circular"
+
+    def execute(self, context):
+        from .adapters import circular
+
+        obj = context.active_object
+        try:
+            summary = circular.bake_point_cache(obj, circular_cache_path(obj))
+        except (ValueError, RuntimeError, OSError) as error:
+            self.report({"ERROR"}, str(error))
+            return {"CANCELLED"}
+        self.report({"INFO"}, f"RoVis: {summary['frames']} frames of arcs in {summary['path']}")
+        return {"FINISHED"}
+
+
+def _update_interpolation(obj, context):
+    from .adapters import circular
+
+    if obj.rovis_interpolation == "LINEAR":
+        circular.unbake(obj)
+    elif obj.type == "MESH" and obj.data.shape_keys is not None:
+        circular.bake_point_cache(obj, circular_cache_path(obj))
+
+
 def draw_add_menu(self, context):
     self.layout.operator(ROVIS_OT_add_head.bl_idname, icon="MONKEY")
 
@@ -283,6 +322,11 @@ properties = {
     "rovis_transparency": bpy.props.FloatProperty(
         name="Transparency", description="See-through skin, teeth and cavity, to watch the tongue",
         default=0.0, min=0.0, max=1.0, subtype="FACTOR", update=_update_transparency),
+    "rovis_interpolation": bpy.props.EnumProperty(
+        name="Interpolation", description="How shape keys blend: Blender's straight lines, or arcs (baked)",
+        items=(("LINEAR", "Linear", "Blender's shape keys: straight lines between shapes"),
+               ("CIRCULAR", "Circular", "Arcs that keep turning parts (a jaw) their size: baked to a point cache")),
+        default="LINEAR", update=_update_interpolation),
     "rovis_cutaway": bpy.props.BoolProperty(
         name="Cut-away", description="Hide the left half: a mid-sagittal view of lips, teeth and tongue",
         default=False, update=_update_cutaway),
@@ -290,5 +334,5 @@ properties = {
 
 classes = (ROVIS_OT_describe_text, ROVIS_OT_add_head, ROVIS_OT_generate, ROVIS_OT_clear, ROVIS_OT_preview,
            ROVIS_OT_mapping_fill, ROVIS_OT_mapping_edit, ROVIS_OT_emotion_masks, ROVIS_OT_export_gltf,
-           ROVIS_OT_export_fbx)
+           ROVIS_OT_export_fbx, ROVIS_OT_bake_circular)
 menus = ((bpy.types.VIEW3D_MT_mesh_add, draw_add_menu), (bpy.types.TOPBAR_MT_file_export, draw_export_menu))

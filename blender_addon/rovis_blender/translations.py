@@ -15,6 +15,7 @@ ROMANIAN = {
     "Transparency": "Transparență", "Cut-away": "Secțiune", "Caption": "Subtitrare", "None": "Niciuna",
     "Word": "Cuvânt", "Syllable": "Silabă", "Name": "Nume", "Detail": "Detaliu",
     "Fill from Preset": "Completează din model", "Mapping Table": "Tabelul de corespondență", "Mask Emotions": "Mascează emoțiile", "Channel": "Canal", "Shape key": "Cheie de formă", "Weight": "Pondere",
+    "Interpolation": "Interpolare", "Linear": "Liniară", "Circular": "Circulară", "Bake Circular": "Coace circular",
     "Overlay": "Suprapus", "Text object": "Obiect text", "Show as": "Afișare",
 }
 translations_dict = {"ro_RO": {("*", en): ro for en, ro in ROMANIAN.items()}}

@@ -79,6 +79,11 @@ class VIEW3D_PT_rovis(SidebarPanel, bpy.types.Panel):
             col.prop(obj, "rovis_transparency", text=tr("Transparency"), slider=True)
             col.prop(obj, "rovis_cutaway", text=tr("Cut-away"))
 
+        if obj is not None and obj.type == "MESH" and obj.data.shape_keys is not None:
+            row = layout.row(align=True)
+            row.prop(obj, "rovis_interpolation", text="")
+            row.operator("rovis.bake_circular", text="", icon="FILE_REFRESH")
+
         row = layout.row()
         row.enabled = not settings.hide_text  # a hidden text never shows, captions included
         row.prop(settings, "caption", text=tr("Caption"))

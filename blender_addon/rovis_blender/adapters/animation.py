@@ -86,6 +86,21 @@ def playing_curves(obj):
     return playing
 
 
+def key_weights(obj, names, frames):
+    """[frame, key] values of `obj`'s shape keys `names` at `frames` as they play (the user's
+    action over RoVis's), clamped to each key's slider range as Blender evaluates them; a key
+    without a curve keeps its value."""
+    playing = playing_curves(obj)
+    blocks = obj.data.shape_keys.key_blocks
+    columns = []
+    for name in names:
+        block = blocks[name]
+        curve = playing.get(name)
+        values = [curve.evaluate(f) for f in frames] if curve is not None else [block.value] * len(frames)
+        columns.append(np.clip(values, block.slider_min, block.slider_max))
+    return np.column_stack(columns).astype(np.float32) if columns else np.zeros((len(frames), 0), np.float32)
+
+
 def write_curves(obj, plans):
     """Replaces RoVis's F-curves on `obj`'s shape keys with `plans` (logic.keyplan.CurvePlan)."""
     key = obj.data.shape_keys

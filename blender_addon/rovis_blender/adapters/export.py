@@ -199,19 +199,6 @@ class ClipExporter:
             return scene.frame_start, scene.frame_end
         return math.floor(min(r[0] for r in ranges)), math.ceil(max(r[1] for r in ranges))
 
-    def weights(self, obj, names, frames):
-        """[frame, target] weights of `obj`'s keys `names` as they play (the user's action over
-        RoVis's), else the key's value."""
-        curves = animation.playing_curves(obj)
-        blocks = obj.data.shape_keys.key_blocks
-        columns = []
-        for name in names:
-            block = blocks[name]
-            curve = curves.get(name)
-            values = [curve.evaluate(f) for f in frames] if curve is not None else [block.value] * len(frames)
-            columns.append(np.clip(values, block.slider_min, block.slider_max))  # as Blender evaluates keys
-        return np.column_stack(columns) if columns else np.zeros((len(frames), 0))
-
     def write(self, path, name, frame_start, frame_end):
         started = time.perf_counter()
         scene = bpy.context.scene
@@ -221,7 +208,7 @@ class ClipExporter:
         for obj in objects:
             node = self.nodes.get(obj.name)
             if node in self.targets:
-                weights[node] = self.weights(obj, self.targets[node], frames)
+                weights[node] = animation.key_weights(obj, self.targets[node], frames)
         document, binary = gltf.with_weights_animation(self.document, self.binary, name,
                                                        frames * scene.render.fps_base / scene.render.fps, weights)
         data = gltf.write_glb(document, binary)

@@ -1,0 +1,90 @@
+"""Circular interpolation in Blender (docs/circular.md): Blender blends shape keys in straight
+lines, so the arcs are baked into a PC2 point cache that a Mesh Cache modifier plays (playback
+and rendering). The keys and their animation stay as they are and editable: bake again after
+editing them; Unbake removes the modifier."""
+import os
+
+import bpy
+import numpy as np
+
+from .. import native
+from . import animation
+from .export import masks_baked
+
+MODIFIER = "RoVis Circular"
+
+
+def _coordinates(block):
+    co = np.empty(len(block.data) * 3, dtype=np.float32)
+    block.data.foreach_get("co", co)
+    return co.reshape(-1, 3)
+
+
+def _faces(mesh):
+    sizes = np.empty(len(mesh.polygons), dtype=np.uint32)
+    mesh.polygons.foreach_get("loop_total", sizes)
+    corners = np.empty(len(mesh.loops), dtype=np.uint32)
+    mesh.loops.foreach_get("vertex_index", corners)
+    return sizes, corners
+
+
+def circular_keys(obj):
+    """(rovis.CircularKeys of obj's shape keys, their names), masks applied as Blender applies them."""
+    key = obj.data.shape_keys
+    if key is None or len(key.key_blocks) < 2:
+        raise ValueError(f"'{obj.name}' has no shape keys to interpolate")
+    blocks = list(key.key_blocks[1:])
+    with masks_baked([obj]):
+        basis = _coordinates(key.reference_key)
+        targets = np.stack([_coordinates(b) for b in blocks])
+    sizes, corners = _faces(obj.data)
+    return native.require_core().CircularKeys(basis, targets, sizes, corners), [b.name for b in blocks]
+
+
+def _frames(scene, frame_start, frame_end):
+    first = scene.frame_start if frame_start is None else int(frame_start)
+    last = scene.frame_end if frame_end is None else int(frame_end)
+    if last < first:
+        raise ValueError(f"frame range {first}-{last} is empty")
+    return np.arange(first, last + 1, dtype=np.float64)
+
+
+def bake_point_cache(obj, path, frame_start=None, frame_end=None):
+    """Bakes `obj`'s shape-key animation with arcs into the PC2 file `path` and plays it through
+    a Mesh Cache modifier (replacing RoVis's earlier one). Returns a summary."""
+    scene = bpy.context.scene
+    frames = _frames(scene, frame_start, frame_end)
+    keys, names = circular_keys(obj)
+    weights = animation.key_weights(obj, names, frames)
+    path = os.path.abspath(bpy.path.abspath(path))
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    keys.write_pc2(path, weights, start_frame=float(frames[0]), sample_rate=1.0)
+    modifier = obj.modifiers.get(MODIFIER) or obj.modifiers.new(MODIFIER, "MESH_CACHE")
+    _move_first(obj, modifier)  # the cache holds every vertex: before anything (the cut-away) removes some
+    modifier.cache_format = "PC2"
+    modifier.filepath = path
+    modifier.deform_mode = "OVERWRITE"
+    modifier.time_mode = "FRAME"
+    modifier.play_mode = "SCENE"
+    modifier.frame_start = float(frames[0])  # the cache's first sample plays at the first frame
+    modifier.frame_scale = 1.0
+    return {"path": path, "frames": len(frames), "vertices": len(obj.data.vertices), "keys": len(names),
+            "bytes": os.path.getsize(path)}
+
+
+def _move_first(obj, modifier):
+    if obj.modifiers[0] == modifier:
+        return
+    if hasattr(obj.modifiers, "move"):  # 3.5+
+        obj.modifiers.move(list(obj.modifiers).index(modifier), 0)
+        return
+    with bpy.context.temp_override(object=obj):
+        bpy.ops.object.modifier_move_to_index(modifier=modifier.name, index=0)
+
+
+def unbake(obj):
+    """Back to Blender's linear shape keys: RoVis's Mesh Cache modifier goes; the keys, their
+    animation and the user's modifiers stay."""
+    modifier = obj.modifiers.get(MODIFIER)
+    if modifier is not None:
+        obj.modifiers.remove(modifier)
