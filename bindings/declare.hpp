@@ -8,4 +8,5 @@ void declare_phonology(pybind11::module_& m);  // phonemize, Utterance, Word, Ph
 void declare_tracks(pybind11::module_& m);  // Occurrence, dominance, Track, sample_tracks
 void declare_deform(pybind11::module_& m);  // blend_shapes
 void declare_circular(pybind11::module_& m);  // circular (volume-preserving) interpolation
+void declare_wolf(pybind11::module_& m);      // the wolf head, a non-human character
 }  // namespace rovis::bindings

@@ -14,4 +14,5 @@ PYBIND11_MODULE(_rovis, m) {
   rovis::bindings::declare_tracks(m);
   rovis::bindings::declare_deform(m);
   rovis::bindings::declare_circular(m);
+  rovis::bindings::declare_wolf(m);
 }

@@ -31,6 +31,7 @@ rovis_stage_library(tracks SOURCES src/tracks/track.cpp src/tracks/animation.cpp
 rovis_stage_library(deform SOURCES src/deform/blendshape.cpp src/deform/mesh.cpp src/deform/head_geometry.cpp
   src/deform/articulation.cpp src/deform/emotion_mask.cpp
   src/deform/circular.cpp
+  src/deform/wolf_head.cpp
   LINKS rovis::core glm::glm)
 rovis_stage_library(io SOURCES src/io/json_export.cpp src/io/moho_export.cpp
   LINKS rovis::tracks rovis::phonology PRIVATE_LINKS nlohmann_json::nlohmann_json)

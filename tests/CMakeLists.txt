@@ -19,7 +19,7 @@ target_link_libraries(coarticulation_test PRIVATE rovis::phonology)
 target_sources(text_test PRIVATE cpp/markup_test.cpp)
 target_sources(phonology_test PRIVATE cpp/phonemize_test.cpp)
 # The bundled head; its key names are checked against the engine's channels.
-target_sources(deform_test PRIVATE cpp/head_test.cpp cpp/circular_test.cpp)
+target_sources(deform_test PRIVATE cpp/head_test.cpp cpp/circular_test.cpp cpp/wolf_head_test.cpp)
 target_link_libraries(deform_test PRIVATE rovis::tracks)
 # The engine: timing, context rules and the tracks they make.
 target_sources(tracks_test PRIVATE cpp/engine_test.cpp)

@@ -79,21 +79,30 @@ void add_arcs(std::span<const ArcKey> keys, std::span<const float> weights, std:
   }
 }
 
-// One frame, all vertices, in blocks that stay in cache.
+// Frames [first, last) of a block of vertices [begin, end): the block's arc data (40 bytes a
+// vertex and key) stays in cache across the frames, so the loop is bound by arithmetic, not by
+// memory (frame by frame over all vertices it was, at about 4 ns a vertex and key).
+constexpr std::size_t kBlock = 1024;
+void evaluate_block(std::span<const glm::vec3> basis, std::span<const ArcKey> keys, std::span<const float> weights,
+                    std::size_t first, std::size_t last, std::size_t begin, std::size_t end, glm::vec3* out) {
+  float x[kBlock], y[kBlock], z[kBlock];
+  const std::size_t n = basis.size(), k = keys.size();
+  for (std::size_t f = first; f < last; ++f) {
+    for (std::size_t v = begin; v < end; ++v) {
+      x[v - begin] = basis[v].x;
+      y[v - begin] = basis[v].y;
+      z[v - begin] = basis[v].z;
+    }
+    add_arcs(keys, weights.subspan(f * k, k), begin, end, x, y, z);
+    glm::vec3* frame = out + f * n;
+    for (std::size_t v = begin; v < end; ++v) frame[v] = vec3(x[v - begin], y[v - begin], z[v - begin]);
+  }
+}
+
 void evaluate_frame(std::span<const glm::vec3> basis, std::span<const ArcKey> keys, std::span<const float> weights,
                     glm::vec3* out) {
-  constexpr std::size_t kBlock = 1024;
-  float x[kBlock], y[kBlock], z[kBlock];
-  for (std::size_t first = 0; first < basis.size(); first += kBlock) {
-    const std::size_t last = std::min(basis.size(), first + kBlock);
-    for (std::size_t v = first; v < last; ++v) {
-      x[v - first] = basis[v].x;
-      y[v - first] = basis[v].y;
-      z[v - first] = basis[v].z;
-    }
-    add_arcs(keys, weights, first, last, x, y, z);
-    for (std::size_t v = first; v < last; ++v) out[v] = vec3(x[v - first], y[v - first], z[v - first]);
-  }
+  for (std::size_t begin = 0; begin < basis.size(); begin += kBlock)
+    evaluate_block(basis, keys, weights, 0, 1, begin, std::min(basis.size(), begin + kBlock), out);
 }
 
 void require_keys(std::span<const glm::vec3> basis, std::span<const ArcKey> keys, std::size_t weights, std::size_t frames) {
@@ -109,15 +118,17 @@ unsigned thread_count(unsigned wanted, std::size_t frames) {
 
 void bake_frames(std::span<const glm::vec3> basis, std::span<const ArcKey> keys, std::span<const float> weights,
                  std::size_t frames, glm::vec3* out, unsigned threads) {
-  const std::size_t n = basis.size(), k = keys.size();
-  auto work = [&](unsigned t, unsigned count) {
-    for (std::size_t f = t; f < frames; f += count) evaluate_frame(basis, keys, weights.subspan(f * k, k), out + f * n);
-  };
   const unsigned count = thread_count(threads, frames);
+  auto work = [&](unsigned t) {  // a contiguous run of frames per thread, block by block
+    const std::size_t first = frames * t / count, last = frames * (t + 1) / count;
+    for (std::size_t begin = 0; begin < basis.size(); begin += kBlock)
+      evaluate_block(basis, keys, weights, first, last, begin, std::min(basis.size(), begin + kBlock), out);
+  };
   std::vector<std::jthread> pool;
-  for (unsigned t = 1; t < count; ++t) pool.emplace_back(work, t, count);
-  work(0, count);
+  for (unsigned t = 1; t < count; ++t) pool.emplace_back(work, t);
+  work(0);
 }
+
 std::vector<std::vector<std::uint32_t>> neighbours(std::size_t n, std::span<const std::uint32_t> face_sizes,
                                                   std::span<const std::uint32_t> face_vertices) {
   std::vector<std::vector<std::uint32_t>> ring(n);
