@@ -76,6 +76,11 @@ if(ROVIS_BLENDER)
   # The README's first command on a short text, its outputs checked (ffprobe, volume, glTF).
   add_test(NAME blender.demo COMMAND ${pytest} "${CMAKE_CURRENT_SOURCE_DIR}/demo/test_demo.py")
   set_tests_properties(blender.demo PROPERTIES LABELS blender TIMEOUT 600 RUN_SERIAL TRUE)
+  # The paper's Fig. 9 on the wolf: linear against circular at the m -> a transition.
+  add_test(NAME blender.example_wolf_fig9 COMMAND "${ROVIS_BLENDER}" -b --factory-startup --python-exit-code 1
+    --python "${PROJECT_SOURCE_DIR}/examples/wolf_fig9.py" -- --out "${CMAKE_CURRENT_BINARY_DIR}/wolf_fig9.png")
+  set_tests_properties(blender.example_wolf_fig9 PROPERTIES LABELS blender TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "circular within 0\\.[0-9]%.*wrote")
   # The panel in a real window: Xvfb gives Blender a display.
   find_program(ROVIS_XVFB_RUN xvfb-run)
   if(ROVIS_XVFB_RUN)

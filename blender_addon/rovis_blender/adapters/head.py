@@ -84,6 +84,17 @@ def add_head(name=logic.HEAD_NAME, level=1, collection=None):
     return head
 
 
+def add_wolf(name=logic.WOLF_NAME, level=1, collection=None):
+    """Creates the wolf head (rovis.build_wolf_head: a long jaw that turns 40 degrees, for
+    circular interpolation) with its teeth and tongue as children; returns the wolf object."""
+    parts = native.require_core().build_wolf_head(level)
+    collection = collection or bpy.context.collection
+    objects = [_mesh_object(part, logic.part_object_name(name, part["name"]), collection) for part in parts]
+    for child in objects[1:]:
+        child.parent = objects[0]
+    return objects[0]
+
+
 def set_emotion_masks(obj, seed_group=logic.UPPER_FACE_GROUP, part=None, prefix="emotion.", keys=None):
     """Gives each emotion key of `obj` (those named in `keys`, else those starting with `prefix`)
     a mask grown from `seed_group` (the core's emotion_mask), as a vertex group set on the key,

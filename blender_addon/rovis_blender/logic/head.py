@@ -31,7 +31,12 @@ LOOKS = {
     "iris": Look((0.20, 0.35, 0.55), 0.2),
     "pupil": Look((0.01, 0.01, 0.01), 0.1),
     "section": Look((0.86, 0.62, 0.58), 0.7),  # the cut tissue, lighter than the skin
+    # The wolf (rovis.build_wolf_head): grey fur, a black nose, pink inner ears.
+    "fur": Look((0.45, 0.42, 0.38), 0.9),
+    "nose": Look((0.05, 0.04, 0.04), 0.3),
+    "ear_inner": Look((0.70, 0.52, 0.50), 0.7),
 }
+WOLF_NAME = "RoVis Wolf"
 # The part that only the cut-away shows.
 SECTION_PART = "section"
 
@@ -41,8 +46,8 @@ def material_name(slot):
 
 
 def part_object_name(head_name, part):
-    """The head part takes the head's name; the others hang under it as 'Name.teeth'..."""
-    return head_name if part == "head" else f"{head_name}.{part}"
+    """The main part (head, wolf) takes the character's name; the others hang under it as 'Name.teeth'..."""
+    return head_name if part in ("head", "wolf") else f"{head_name}.{part}"
 
 
 def cutaway_vertices(positions, part):
