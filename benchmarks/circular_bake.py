@@ -62,13 +62,16 @@ for _ in range(2):
     runs.append(time.perf_counter() - start)
 reference = best(runs)
 print(f"circular_bake: NumPy reference {reference:.2f} s (best of 2)")
+into = np.zeros_like(out)  # both write into memory that is already there
 for threads in (1, 2, 4):
     runs = []
     for _ in range(3):
         start = time.perf_counter()
-        baked = keys.bake(weights, threads=threads)
+        keys.bake(weights, threads=threads, out=into)
         runs.append(time.perf_counter() - start)
-    error = np.abs(baked - out).max()
+    error = np.abs(into - out).max()
     print(f"circular_bake: C++ {threads} thread{'s' if threads > 1 else ''}: {best(runs):.3f} s (best of 3), "
           f"{reference / best(runs):.1f}x NumPy, max difference {error:.1e} m")
-    del baked
+start = time.perf_counter()
+keys.bake(weights)
+print(f"circular_bake: C++ into a new array (page faults included): {time.perf_counter() - start:.3f} s")

@@ -136,6 +136,7 @@ void BM_CircularBake(benchmark::State& state) {
                        &key.line_x, &key.line_y, &key.line_z, &key.linear_share})
     column->assign(kVertices, 0.01f);
   key.angle.assign(kVertices, 0.7f);
+  key.max_angle = 0.7f;
   const std::vector<rovis::ArcKey> keys = {key, key};
   std::vector<float> weights(kFrames * 2);
   for (std::size_t i = 0; i < weights.size(); ++i) weights[i] = static_cast<float>(i % 17) / 16.0f;

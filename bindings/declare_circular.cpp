@@ -97,16 +97,27 @@ void declare_circular(py::module_& m) {
              evaluate_circular(c.basis, c.keys, {weights.data(), c.keys.size()}, out);
              return positions_array(std::move(out), -1, static_cast<py::ssize_t>(c.basis.size()));
            }, py::arg("weights"), "The positions (n, 3) at one weight per key.")
-      .def("bake", [](const CircularKeys& c, FloatArray weights, unsigned threads) {
+      .def("bake", [](const CircularKeys& c, FloatArray weights, unsigned threads, py::object out) -> py::object {
              py::ssize_t frames = 0;
              const auto w = weight_rows(weights, c.keys.size(), frames);
-             std::vector<glm::vec3> out(static_cast<std::size_t>(frames) * c.basis.size());
+             const auto n = static_cast<py::ssize_t>(c.basis.size());
+             if (!out.is_none()) {  // the caller's array: no fresh memory to fault in
+               auto target = out.cast<py::array_t<float, py::array::c_style>>();
+               if (target.ndim() != 3 || target.shape(0) != frames || target.shape(1) != n || target.shape(2) != 3 || !target.writeable())
+                 throw py::value_error("out must be a writeable float32 array of shape (" + std::to_string(frames) + ", " + std::to_string(n) + ", 3)");
+               std::span<glm::vec3> into(reinterpret_cast<glm::vec3*>(target.mutable_data()), static_cast<std::size_t>(frames * n));
+               py::gil_scoped_release release;
+               bake_circular(c.basis, c.keys, w, into, threads);
+               return out;
+             }
+             std::vector<glm::vec3> positions(static_cast<std::size_t>(frames) * c.basis.size());
              {
                py::gil_scoped_release release;
-               bake_circular(c.basis, c.keys, w, out, threads);
+               bake_circular(c.basis, c.keys, w, positions, threads);
              }
-             return positions_array(std::move(out), frames, static_cast<py::ssize_t>(c.basis.size()));
-           }, py::arg("weights"), py::arg("threads") = 0, "Positions (frames, n, 3) for weights (frames, keys).")
+             return positions_array(std::move(positions), frames, n);
+           }, py::arg("weights"), py::arg("threads") = 0, py::arg("out") = py::none(),
+           "Positions (frames, n, 3) for weights (frames, keys), into `out` when given.")
       .def("write_pc2", [](const CircularKeys& c, const std::filesystem::path& path, FloatArray weights,
                            float start_frame, float sample_rate, unsigned threads) {
              py::ssize_t frames = 0;

@@ -296,7 +296,10 @@ def _update_interpolation(obj, context):
     if obj.rovis_interpolation == "LINEAR":
         circular.unbake(obj)
     elif obj.type == "MESH" and obj.data.shape_keys is not None:
-        circular.bake_point_cache(obj, circular_cache_path(obj))
+        try:
+            circular.bake_point_cache(obj, circular_cache_path(obj))
+        except (ValueError, RuntimeError, OSError) as error:  # an update cannot report: Bake Circular does
+            print(f"RoVis: circular bake of '{obj.name}' failed: {error}")
 
 
 def draw_add_menu(self, context):

@@ -58,7 +58,7 @@ def test_an_opening_jaw_stays_on_its_circle(keys):
 def test_the_arcs_formula_in_numpy_is_what_the_core_evaluates(keys):
     basis, circular = keys
     arcs = circular.arcs(0)
-    for w in (0.0, 0.3, 0.5, 1.0, 1.2):
+    for w in (0.0, 0.3, 0.5, 1.0, 1.2, 5.0, -6.0):  # past half a turn the core reduces the angle first
         phase = (w * arcs["angle"])[:, None]
         reference = basis + arcs["arm"] * (np.cos(phase) - 1.0) + arcs["tangent"] * np.sin(phase) + w * arcs["line"]
         assert np.abs(circular.evaluate(np.array([w])) - reference).max() < 1e-6, w
@@ -69,6 +69,8 @@ def test_bakes_match_frame_by_frame_with_any_threads_and_fill_a_point_cache(keys
     weights = np.linspace(0.0, 1.0, 9, dtype=np.float32)[:, None]
     one, two = circular.bake(weights, threads=1), circular.bake(weights, threads=2)
     assert one.shape == (9, len(basis), 3) and np.array_equal(one, two)
+    into = np.zeros_like(one)
+    assert circular.bake(weights, out=into) is into and np.array_equal(into, one)
     assert np.array_equal(one[4], circular.evaluate(weights[4]))
     path = tmp_path / "jaw.pc2"
     circular.write_pc2(path, weights, start_frame=1.0, sample_rate=1.0)

@@ -53,29 +53,37 @@ float angle_between(vec3 a, vec3 b) {
   return len > 0.0f ? std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b)) : 0.0f;
 }
 
-// One frame into SoA accumulators x, y, z (preset to the basis), for the vertices [first, last).
+// One key at weight w into SoA accumulators x, y, z, for the vertices [first, last). Reduce:
+// bring half the turn into [-pi/2, pi/2] first, needed only when w * angle can pass pi (a
+// weight past 1 keeps going round the circle); only sin^2 and sin*cos of the half turn are
+// used, which whole half turns leave alone.
+template <bool Reduce>
+void add_arc(const ArcKey& key, float w, std::size_t first, std::size_t last, float* x, float* y, float* z) {
+  const float* angle = key.angle.data();
+  for (std::size_t v = first; v < last; ++v) {
+    float half = 0.5f * w * angle[v];
+    if constexpr (Reduce) {
+      const float t = half / kPi;
+      half -= static_cast<float>(static_cast<int>(t + (t >= 0.0f ? 0.5f : -0.5f))) * kPi;
+    }
+    float s, c;
+    half_angle_sincos(half, s, c);
+    const float cos_minus_one = -2.0f * s * s;  // cos(2h) - 1, exact near 0
+    const float sin_full = 2.0f * s * c;
+    const std::size_t i = v - first;
+    x[i] += key.arm_x[v] * cos_minus_one + key.tangent_x[v] * sin_full + w * key.line_x[v];
+    y[i] += key.arm_y[v] * cos_minus_one + key.tangent_y[v] * sin_full + w * key.line_y[v];
+    z[i] += key.arm_z[v] * cos_minus_one + key.tangent_z[v] * sin_full + w * key.line_z[v];
+  }
+}
+
 void add_arcs(std::span<const ArcKey> keys, std::span<const float> weights, std::size_t first, std::size_t last,
               float* x, float* y, float* z) {
   for (std::size_t k = 0; k < keys.size(); ++k) {
     const float w = weights[k];
     if (w == 0.0f) continue;
-    const ArcKey& key = keys[k];
-    const float* angle = key.angle.data();
-    for (std::size_t v = first; v < last; ++v) {
-      // Half the turn, reduced to [-pi/2, pi/2] (a weight past 1 keeps going round the circle);
-      // only sin^2 and sin*cos of it are used, which a whole number of half turns leaves alone.
-      float half = 0.5f * w * angle[v];
-      const float t = half / kPi;
-      half -= static_cast<float>(static_cast<int>(t + (t >= 0.0f ? 0.5f : -0.5f))) * kPi;
-      float s, c;
-      half_angle_sincos(half, s, c);
-      const float cos_minus_one = -2.0f * s * s;  // cos(2h) - 1, exact near 0
-      const float sin_full = 2.0f * s * c;
-      const std::size_t i = v - first;
-      x[i] += key.arm_x[v] * cos_minus_one + key.tangent_x[v] * sin_full + w * key.line_x[v];
-      y[i] += key.arm_y[v] * cos_minus_one + key.tangent_y[v] * sin_full + w * key.line_y[v];
-      z[i] += key.arm_z[v] * cos_minus_one + key.tangent_z[v] * sin_full + w * key.line_z[v];
-    }
+    if (std::abs(w) * keys[k].max_angle <= kPi) add_arc<false>(keys[k], w, first, last, x, y, z);
+    else add_arc<true>(keys[k], w, first, last, x, y, z);
   }
 }
 
@@ -246,6 +254,7 @@ ArcKey arc_key(std::span<const glm::vec3> basis, std::span<const glm::vec3> targ
     key.tangent_x[v] = tangent.x, key.tangent_y[v] = tangent.y, key.tangent_z[v] = tangent.z;
     key.line_x[v] = line.x, key.line_y[v] = line.y, key.line_z[v] = line.z;
     key.linear_share[v] = linear;
+    key.max_angle = std::max(key.max_angle, angle);
   }
   return key;
 }

@@ -36,6 +36,7 @@ struct ArcKey {
   std::vector<float> tangent_x, tangent_y, tangent_z;
   std::vector<float> line_x, line_y, line_z;
   std::vector<float> linear_share;  // 0 a full arc ... 1 a straight line (degenerate cases)
+  float max_angle = 0.0f;           // the largest angle: below pi at |w| <= 1 no turn needs reducing
   std::size_t size() const { return angle.size(); }
 };
 
