@@ -8,9 +8,10 @@
     rovis.export_gltf(head, "/tmp/hello.glb")   # also export_fbx
     rovis.clear(head)
 """
+from .adapters.circular import bake_frames_copy as bake_circular_frames
 from .adapters.circular import bake_point_cache as bake_circular, unbake as unbake_circular
 from .adapters.export import export_fbx, export_gltf
 from .adapters.generate import clear, generate
 from .adapters.head import add_head, add_wolf, head_parts, set_cutaway, set_emotion_masks, set_transparency
 
-__all__ = ["add_head", "add_wolf", "bake_circular", "clear", "export_fbx", "export_gltf", "generate", "head_parts", "set_cutaway", "set_emotion_masks", "set_transparency", "unbake_circular"]
+__all__ = ["add_head", "add_wolf", "bake_circular", "bake_circular_frames", "clear", "export_fbx", "export_gltf", "generate", "head_parts", "set_cutaway", "set_emotion_masks", "set_transparency", "unbake_circular"]

@@ -42,3 +42,38 @@ def importlib_module(addon, name):
     import importlib
 
     return importlib.import_module(f"{addon.__name__}.{name}")
+
+
+def test_a_baked_copy_carries_the_arcs_into_gltf(api, addon, tmp_path):
+    import sys
+
+    sys.path.insert(0, str(__import__("pathlib").Path(__file__).parent))
+    from glb import Glb
+
+    bpy.ops.wm.read_homefile(use_empty=True)
+    wolf = api.add_wolf(name="Wolf", level=0)
+    api.generate(wolf, "ma", density="frames", frame_start=1, blinks=False)
+    circular = importlib_module(addon, "adapters.circular")
+    animation = importlib_module(addon, "adapters.animation")
+    keys, names = circular.circular_keys(wolf)
+    copy = api.bake_circular_frames(wolf, 1, 20)
+    assert copy.name == "Wolf circular" and {c.name for c in copy.children} == {"Wolf.teeth circular", "Wolf.tongue circular"}
+    assert len(wolf.data.shape_keys.key_blocks) == 26, "the original keeps its 25 visemes"
+    path = str(tmp_path / "wolf.glb")
+    api.export_gltf(copy, path)
+    glb = Glb(path)
+    node = glb.node_named("Wolf circular")
+    times, weights = glb.weights(node)
+    positions, deltas = zip(*glb.primitives(node))
+    names_in_glb = glb.target_names(node)
+    assert names_in_glb[0] == "frame 1" and len(names_in_glb) == 20
+    # At frame 12 the glb shows exactly the 12th baked shape: weights one-hot, target = arc.
+    at = int(np.argmin(np.abs(times - 12 / 24)))
+    assert weights[at, names_in_glb.index("frame 12")] == 1.0 and weights[at].sum() == 1.0
+    expected = keys.evaluate(animation.key_weights(wolf, names, [12])[0])
+    basis = np.array([v.co for v in wolf.data.vertices])
+    moved = np.linalg.norm(expected - basis, axis=1).argmax()  # the vertex the arcs move most
+    to_gltf = np.array([[1, 0, 0], [0, 0, -1], [0, 1, 0]])
+    points, frame12 = np.concatenate(positions), np.concatenate([d["frame 12"] for d in deltas])
+    nearest = int(np.argmin(np.linalg.norm(points - basis[moved] @ to_gltf, axis=1)))
+    assert np.linalg.norm(points[nearest] + frame12[nearest] - expected[moved] @ to_gltf) < 1e-5

@@ -1,15 +1,17 @@
 """Circular interpolation in Blender (docs/circular.md): Blender blends shape keys in straight
-lines, so the arcs are baked into a PC2 point cache that a Mesh Cache modifier plays (playback
-and rendering). The keys and their animation stay as they are and editable: bake again after
-editing them; Unbake removes the modifier."""
+lines, so the arcs are baked. Into a PC2 point cache that a Mesh Cache modifier plays (playback
+and rendering; the keys and their animation stay as they are and editable: bake again after
+editing them; Unbake removes the modifier). Or into a copy of the character with one shape key
+per frame, for glTF: every engine plays it, at the cost of a target per frame."""
 import os
 
 import bpy
 import numpy as np
 
 from .. import native
+from ..logic.keyplan import CurvePlan
 from . import animation
-from .export import masks_baked
+from .export import exported_objects, masks_baked
 
 MODIFIER = "RoVis Circular"
 
@@ -88,3 +90,48 @@ def unbake(obj):
     modifier = obj.modifiers.get(MODIFIER)
     if modifier is not None:
         obj.modifiers.remove(modifier)
+
+
+def _frame_plans(name, frames):
+    """Each frame's key at 1 on its frame and 0 on its neighbours, LINEAR: glTF-style stepping
+    through the baked frames."""
+    plans = []
+    for i, frame in enumerate(frames):
+        around = [f for f in (frame - 1, frame, frame + 1) if frames[0] <= f <= frames[-1]]
+        values = np.array([1.0 if f == frame else 0.0 for f in around])
+        points = np.column_stack([around, values])
+        plans.append(CurvePlan(name, f"frame {int(frame)}", np.array(around, dtype=np.float64), values, points, points, "LINEAR"))
+    return plans
+
+
+def bake_frames_copy(obj, frame_start=None, frame_end=None, suffix=" circular"):
+    """A copy of `obj` and its visible parts whose shape keys are the arcs' shape at each frame
+    ("frame 1", "frame 2"...), keyed to play one after another: export it with export_gltf. The
+    original is not touched. Returns the copy of `obj`."""
+    scene = bpy.context.scene
+    frames = _frames(scene, frame_start, frame_end)
+    copies = {}
+    for part in exported_objects(obj):
+        mesh = part.data.copy()
+        copy = bpy.data.objects.new(part.name + suffix, mesh)
+        for collection in part.users_collection:
+            collection.objects.link(copy)
+        copy.matrix_world = part.matrix_world.copy()
+        copies[part.name] = copy
+        if part.data.shape_keys is None:
+            continue
+        keys, names = circular_keys(part)
+        baked = keys.bake(animation.key_weights(part, names, frames))
+        copy.shape_key_clear()
+        copy.shape_key_add(name="Basis", from_mix=False)
+        for frame, shape in zip(frames, baked):
+            block = copy.shape_key_add(name=f"frame {int(frame)}", from_mix=False)
+            block.data.foreach_set("co", shape.ravel())
+            block.value = 0.0
+        animation.write_curves(copy, _frame_plans(copy.name, frames))
+    for part in exported_objects(obj):
+        if part.parent is not None and part.parent.name in copies:
+            world = copies[part.name].matrix_world.copy()
+            copies[part.name].parent = copies[part.parent.name]
+            copies[part.name].matrix_world = world
+    return copies[obj.name]
