@@ -11,15 +11,9 @@ import numpy as np
 from .. import native
 from ..logic.keyplan import CurvePlan
 from . import animation
-from .export import exported_objects, masks_baked
+from .export import exported_objects, key_coordinates, masks_baked
 
 MODIFIER = "RoVis Circular"
-
-
-def _coordinates(block):
-    co = np.empty(len(block.data) * 3, dtype=np.float32)
-    block.data.foreach_get("co", co)
-    return co.reshape(-1, 3)
 
 
 def _faces(mesh):
@@ -37,8 +31,8 @@ def circular_keys(obj):
         raise ValueError(f"'{obj.name}' has no shape keys to interpolate")
     blocks = list(key.key_blocks[1:])
     with masks_baked([obj]):
-        basis = _coordinates(key.reference_key)
-        targets = np.stack([_coordinates(b) for b in blocks])
+        basis = key_coordinates(key.reference_key)
+        targets = np.stack([key_coordinates(b) for b in blocks])
     sizes, corners = _faces(obj.data)
     return native.require_core().CircularKeys(basis, targets, sizes, corners), [b.name for b in blocks]
 

@@ -22,7 +22,8 @@ def exported_objects(obj):
     return [o for o in head_parts(obj) if o.type == "MESH" and not o.hide_render]
 
 
-def _coordinates(block):
+def key_coordinates(block):
+    """A shape key's positions as an (n, 3) float32 array."""
     co = np.empty(len(block.data) * 3, dtype=np.float32)
     block.data.foreach_get("co", co)
     return co.reshape(-1, 3)
@@ -41,10 +42,10 @@ def masks_baked(objects):
             blocks = [b for b in key.key_blocks[1:] if b.vertex_group]
             masks = group_weights(obj, {b.vertex_group for b in blocks})
             for block in blocks:
-                shape = _coordinates(block)
+                shape = key_coordinates(block)
                 saved.append((block, block.vertex_group, shape))
                 mask = masks.get(block.vertex_group)
-                relative = _coordinates(block.relative_key)
+                relative = key_coordinates(block.relative_key)
                 # A mask naming a group that no longer exists hides the whole key in Blender.
                 baked = relative + (mask[:, None] * (shape - relative) if mask is not None else 0.0)
                 block.data.foreach_set("co", baked.astype(np.float32).ravel())
