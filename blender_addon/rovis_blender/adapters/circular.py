@@ -90,7 +90,7 @@ def _frame_plans(name, frames):
     """Each frame's key at 1 on its frame and 0 on its neighbours, LINEAR: glTF-style stepping
     through the baked frames."""
     plans = []
-    for i, frame in enumerate(frames):
+    for frame in frames:
         around = [f for f in (frame - 1, frame, frame + 1) if frames[0] <= f <= frames[-1]]
         values = np.array([1.0 if f == frame else 0.0 for f in around])
         points = np.column_stack([around, values])
@@ -104,8 +104,9 @@ def bake_frames_copy(obj, frame_start=None, frame_end=None, suffix=" circular"):
     original is not touched. Returns the copy of `obj`."""
     scene = bpy.context.scene
     frames = _frames(scene, frame_start, frame_end)
+    parts = exported_objects(obj)
     copies = {}
-    for part in exported_objects(obj):
+    for part in parts:
         mesh = part.data.copy()
         copy = bpy.data.objects.new(part.name + suffix, mesh)
         for collection in part.users_collection:
@@ -123,7 +124,7 @@ def bake_frames_copy(obj, frame_start=None, frame_end=None, suffix=" circular"):
             block.data.foreach_set("co", shape.ravel())
             block.value = 0.0
         animation.write_curves(copy, _frame_plans(copy.name, frames))
-    for part in exported_objects(obj):
+    for part in parts:
         if part.parent is not None and part.parent.name in copies:
             world = copies[part.name].matrix_world.copy()
             copies[part.name].parent = copies[part.parent.name]

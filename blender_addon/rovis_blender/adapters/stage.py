@@ -16,10 +16,11 @@ def _world_box(objects):
     return low, high
 
 
-def _add(scene, name, data):
+def _add(scene, name, new_data):
+    """The object `name`, made with new_data() only the first time (a batch stages every clip)."""
     obj = bpy.data.objects.get(name)
     if obj is None:
-        obj = bpy.data.objects.new(name, data)
+        obj = bpy.data.objects.new(name, new_data())
         scene.collection.objects.link(obj)
     return obj
 
@@ -29,10 +30,10 @@ def frame_the_face(scene, head, resolution=(640, 480)):
     low, high = _world_box([head])
     centre = (low + high) / 2
     height = high.z - low.z
-    camera = _add(scene, CAMERA, bpy.data.cameras.new(CAMERA))
+    camera = _add(scene, CAMERA, lambda: bpy.data.cameras.new(CAMERA))
     camera.data.lens = 85
     camera.data.sensor_fit = "AUTO"
-    # 85 mm on a 36 mm sensor, 4:3: 17.8 degrees tall. Frame about 0.7 of the head's height.
+    # 85 mm on a 36 mm sensor, 4:3: 17.8 degrees tall (tan of half: 0.1566). Frame 0.8 of the head's height.
     distance = 0.8 * height / 2 / 0.1566
     target = Vector((centre.x, low.y, centre.z - 0.04 * height))
     camera.location = target + Vector((0.0, -distance, 0.02 * height))
@@ -50,7 +51,7 @@ def frame_the_face(scene, head, resolution=(640, 480)):
     for name, kind, energy, offset in (("RoVis Key Light", "AREA", 30.0, (-0.6, -1.0, 0.6)),
                                        ("RoVis Fill Light", "AREA", 10.0, (0.8, -0.8, 0.1)),
                                        ("RoVis Rim Light", "AREA", 15.0, (0.3, 0.9, 0.7))):
-        light = _add(scene, name, bpy.data.lights.new(name, kind))
+        light = _add(scene, name, lambda: bpy.data.lights.new(name, kind))
         light.data.energy = energy
         light.data.size = 0.5
         light.location = centre + Vector(offset) * height * 2.5
