@@ -26,10 +26,12 @@ def torus(segments=224, sides=224, major=0.1, minor=0.03):
     return points, np.full(len(quads), 4, np.uint32), quads.astype(np.uint32).ravel()
 
 
-def rotated(points, degrees, hinge=(0.0, 0.15, 0.0)):
+def rotated(points, degrees, hinge=(0.0, 0.15, 0.0), axis=0):
+    """points turned about a hinge line through `hinge` along coordinate axis 0 (x) or 2 (z)."""
     a = np.radians(degrees)
-    r = np.array([[1, 0, 0], [0, np.cos(a), -np.sin(a)], [0, np.sin(a), np.cos(a)]], dtype=np.float32)
-    return ((points - hinge) @ r.T + hinge).astype(np.float32)
+    c, s = np.cos(a), np.sin(a)
+    r = [[1, 0, 0], [0, c, -s], [0, s, c]] if axis == 0 else [[c, -s, 0], [s, c, 0], [0, 0, 1]]
+    return ((points - hinge) @ np.array(r, np.float32).T + hinge).astype(np.float32)
 
 
 def numpy_reference(basis, arcs, weights, out):
@@ -46,32 +48,39 @@ def best(seconds):
     return min(seconds)
 
 
+def measure(case, basis, sizes, corners, targets, weights):
+    keys = rovis.CircularKeys(basis, np.stack(targets), sizes, corners)
+    arcs = [keys.arcs(k) for k in range(keys.key_count)]
+    out = np.empty((FRAMES, len(basis), 3), np.float32)
+    runs = []
+    for _ in range(2):
+        start = time.perf_counter()
+        numpy_reference(basis, arcs, weights, out)
+        runs.append(time.perf_counter() - start)
+    reference = best(runs)
+    print(f"circular_bake [{case}]: NumPy reference {reference:.2f} s (best of 2)")
+    into = np.zeros_like(out)  # both write into memory that is already there
+    for threads in (1, 2, 4):
+        runs = []
+        for _ in range(3):
+            start = time.perf_counter()
+            keys.bake(weights, threads=threads, out=into)
+            runs.append(time.perf_counter() - start)
+        error = np.abs(into - out).max()
+        print(f"circular_bake [{case}]: C++ {threads} thread{'s' if threads > 1 else ''}: {best(runs):.3f} s (best of 3), "
+              f"{reference / best(runs):.1f}x NumPy, max difference {error:.1e} m")
+    start = time.perf_counter()
+    keys.bake(weights)
+    print(f"circular_bake [{case}]: C++ into a new array (page faults included): {time.perf_counter() - start:.3f} s")
+
+
 basis, sizes, corners = torus()
-lifted = basis + np.array([0.0, 0.0, 0.01], np.float32)
-keys = rovis.CircularKeys(basis, np.stack([rotated(basis, 40.0), lifted]), sizes, corners)
 t = np.arange(FRAMES) / 24.0
 weights = np.stack([0.5 - 0.5 * np.cos(2 * np.pi * t / 2.0), 0.5 - 0.5 * np.cos(2 * np.pi * t / 3.0)], axis=1).astype(np.float32)
-arcs = [keys.arcs(k) for k in range(keys.key_count)]
-print(f"circular_bake: {len(basis)} vertices x {FRAMES} frames, {keys.key_count} keys, {os.cpu_count()} cores")
-
-out = np.empty((FRAMES, len(basis), 3), np.float32)
-runs = []
-for _ in range(2):
-    start = time.perf_counter()
-    numpy_reference(basis, arcs, weights, out)
-    runs.append(time.perf_counter() - start)
-reference = best(runs)
-print(f"circular_bake: NumPy reference {reference:.2f} s (best of 2)")
-into = np.zeros_like(out)  # both write into memory that is already there
-for threads in (1, 2, 4):
-    runs = []
-    for _ in range(3):
-        start = time.perf_counter()
-        keys.bake(weights, threads=threads, out=into)
-        runs.append(time.perf_counter() - start)
-    error = np.abs(into - out).max()
-    print(f"circular_bake: C++ {threads} thread{'s' if threads > 1 else ''}: {best(runs):.3f} s (best of 3), "
-          f"{reference / best(runs):.1f}x NumPy, max difference {error:.1e} m")
-start = time.perf_counter()
-keys.bake(weights)
-print(f"circular_bake: C++ into a new array (page faults included): {time.perf_counter() - start:.3f} s")
+print(f"circular_bake: {len(basis)} vertices x {FRAMES} frames, 2 keys, {os.cpu_count()} cores")
+# A jaw-like turn and a lift: the lift's vertices go straight, which the core bakes without
+# trigonometry (NumPy computes the same formula for them).
+measure("turn + lift", basis, sizes, corners,
+        [rotated(basis, 40.0), basis + np.array([0.0, 0.0, 0.01], np.float32)], weights)
+# The worst case: every vertex of both keys on an arc.
+measure("two turns", basis, sizes, corners, [rotated(basis, 40.0), rotated(basis, 30.0, axis=2)], weights)

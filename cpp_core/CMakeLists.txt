@@ -30,9 +30,16 @@ rovis_stage_library(tracks SOURCES src/tracks/track.cpp src/tracks/animation.cpp
   src/tracks/keys.cpp LINKS rovis::coarticulation)
 rovis_stage_library(deform SOURCES src/deform/blendshape.cpp src/deform/mesh.cpp src/deform/head_geometry.cpp
   src/deform/articulation.cpp src/deform/emotion_mask.cpp
-  src/deform/circular.cpp
+  src/deform/circular.cpp src/deform/circular_kernel.cpp
   src/deform/wolf_head.cpp
   LINKS rovis::core glm::glm)
+# The circular bake's loop a second time for AVX2 + FMA, picked at run time (Debian's baseline is
+# SSE2). GCC and Clang on x86-64 only: elsewhere the baseline loop runs.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_sources(rovis_deform PRIVATE src/deform/circular_kernel_avx2.cpp)
+  set_source_files_properties(src/deform/circular_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+  target_compile_definitions(rovis_deform PRIVATE ROVIS_HAVE_AVX2_KERNEL=1)
+endif()
 rovis_stage_library(io SOURCES src/io/json_export.cpp src/io/moho_export.cpp
   LINKS rovis::tracks rovis::phonology PRIVATE_LINKS nlohmann_json::nlohmann_json)
 

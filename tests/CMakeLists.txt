@@ -21,6 +21,8 @@ target_sources(phonology_test PRIVATE cpp/phonemize_test.cpp)
 # The bundled head; its key names are checked against the engine's channels.
 target_sources(deform_test PRIVATE cpp/head_test.cpp cpp/circular_test.cpp cpp/wolf_head_test.cpp)
 target_link_libraries(deform_test PRIVATE rovis::tracks)
+# The circular bake's two loops are compared directly (cpp_core/src/deform/circular_kernel.hpp).
+target_include_directories(deform_test PRIVATE "${PROJECT_SOURCE_DIR}/cpp_core/src")
 # The engine: timing, context rules and the tracks they make.
 target_sources(tracks_test PRIVATE cpp/engine_test.cpp)
 

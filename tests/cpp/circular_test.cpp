@@ -19,6 +19,7 @@
 #include "rovis/core/error.hpp"
 #include "rovis/deform/blendshape.hpp"
 #include "rovis/deform/circular.hpp"
+#include "deform/circular_kernel.hpp"
 
 namespace {
 using glm::vec3;
@@ -222,6 +223,83 @@ TEST(VertexNormals, WeighByAreaAndAngleAndDoubtCreases) {
   EXPECT_NEAR(n.confidence[static_cast<std::size_t>(corner - m.positions.begin())], 1.0f / std::sqrt(3.0f), 1e-4f);
   EXPECT_THROW(rovis::vertex_normals(m.positions, std::vector<std::uint32_t>{3}, std::vector<std::uint32_t>{0, 1, 999}),
                rovis::Error);
+}
+
+// Blocks whose vertices all go straight or stay put skip the trigonometry. A key that turns the
+// first third of a mesh, lifts the second and leaves the last (still blocks), and a key that lifts
+// everything (straight blocks), must still bake the formula everywhere.
+TEST(CircularInterpolation, StillAndStraightRegionsBakeTheSameFormula) {
+  const Mesh m = box(vec3(0.03f, 0.1f, 0.015f), vec3(0.0f, -0.1f, -0.02f), 40);  // 9,602 vertices, 19 blocks
+  const std::size_t n = m.positions.size();
+  std::vector<vec3> parts = rotated(m.positions, kHinge, kAxis, 30.0f), lifted = m.positions;
+  for (std::size_t v = n / 3; v < n; ++v) parts[v] = m.positions[v] + (v < 2 * n / 3 ? vec3(0.0f, 0.0f, 0.01f) : vec3(0.0f));
+  for (vec3& p : lifted) p += vec3(0.002f, 0.0f, 0.01f);
+  const std::vector<rovis::ArcKey> keys = {rovis::arc_key(m.positions, parts, m.sizes, m.corners),
+                                           rovis::arc_key(m.positions, lifted, m.sizes, m.corners)};
+  const std::vector<float> weights = {0.25f, 0.0f, 1.0f, 0.5f, 1.6f, -0.3f};  // 3 frames x 2 keys
+  const std::size_t frames = weights.size() / keys.size();
+  std::vector<vec3> baked(frames * n);
+  rovis::bake_circular(m.positions, keys, weights, baked, 1);
+  std::size_t still = 0;
+  for (std::size_t f = 0; f < frames; ++f)
+    for (std::size_t v = 0; v < n; ++v) {
+      glm::dvec3 expected(m.positions[v]);
+      for (std::size_t k = 0; k < keys.size(); ++k) {
+        const rovis::ArcKey& key = keys[k];
+        const double w = weights[f * keys.size() + k], turn = w * key.angle[v];
+        expected += glm::dvec3(key.arm_x[v], key.arm_y[v], key.arm_z[v]) * (std::cos(turn) - 1.0) +
+                    glm::dvec3(key.tangent_x[v], key.tangent_y[v], key.tangent_z[v]) * std::sin(turn) +
+                    w * glm::dvec3(key.line_x[v], key.line_y[v], key.line_z[v]);
+      }
+      EXPECT_LT(glm::length(glm::dvec3(baked[f * n + v]) - expected), 1e-6) << "frame " << f << ", vertex " << v;
+      still += f == 0 && baked[v] == m.positions[v];
+    }
+  EXPECT_GT(still, n / 4) << "at frame 0 only the first key plays: its last third stays exactly where it was";
+}
+
+// The bake's loop is built twice (circular_kernel.hpp), and a CPU with AVX2 runs only the second,
+// with its streaming stores: on frames whose start is not 16-byte aligned, on a block's tail,
+// past a full turn (weight 5), both must give the same positions.
+TEST(CircularInterpolation, TheAvx2LoopGivesTheBaselineLoopsPositions) {
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+  __builtin_cpu_init();
+  if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) GTEST_SKIP() << "this CPU has no AVX2 with FMA";
+  namespace kernel = rovis::circular_kernel;
+  const Mesh m = box(vec3(0.03f, 0.1f, 0.015f), vec3(0.0f, -0.1f, -0.02f), 20);
+  const std::size_t n = m.positions.size(), frames = 5;
+  ASSERT_GT(n % kernel::kBlock, 0u);
+  ASSERT_NE(n * 3 % 4, 0u) << "some frames start off a 16-byte boundary";
+  std::vector<vec3> lifted = m.positions;
+  for (vec3& p : lifted) p += vec3(0.0f, 0.004f, 0.01f);
+  const std::vector<rovis::ArcKey> keys = {
+      rovis::arc_key(m.positions, rotated(m.positions, kHinge, kAxis, 40.0f), m.sizes, m.corners),
+      rovis::arc_key(m.positions, rotated(m.positions, kHinge, vec3(0.0f, 0.0f, 1.0f), -25.0f), m.sizes, m.corners),
+      rovis::arc_key(m.positions, lifted, m.sizes, m.corners)};
+  const std::vector<kernel::BlockMotion> motion((n + kernel::kBlock - 1) / kernel::kBlock, kernel::BlockMotion::arcs);
+  std::vector<kernel::ArcColumns> columns;
+  for (const rovis::ArcKey& k : keys)
+    columns.push_back({k.angle.data(), k.arm_x.data(), k.arm_y.data(), k.arm_z.data(), k.tangent_x.data(),
+                       k.tangent_y.data(), k.tangent_z.data(), k.line_x.data(), k.line_y.data(), k.line_z.data(),
+                       k.max_angle, motion.data()});
+  const std::vector<float> weights = {0.0f, 0.0f, 0.0f, 0.3f, -0.4f, 1.0f, 1.0f, 1.0f, 1.0f,
+                                      5.0f, 0.5f, -2.0f, 0.7f, 0.2f, 0.0f};
+  std::vector<float> baseline(3 * n * frames), avx2(3 * n * frames + 1);
+  kernel::BlockJob job{&m.positions.data()->x, columns.data(), columns.size(), weights.data(), n, 0, frames, 0, 0, nullptr};
+  for (std::size_t begin = 0; begin < n; begin += kernel::kBlock) {
+    job.begin = begin;
+    job.end = std::min(n, begin + kernel::kBlock);
+    job.out = baseline.data();
+    kernel::evaluate_block_baseline(job);
+    job.out = avx2.data() + 1;  // off by one float: no frame starts aligned where the baseline's did
+    kernel::evaluate_block_avx2(job);
+  }
+  float worst = 0.0f;
+  for (std::size_t i = 0; i < baseline.size(); ++i) worst = std::max(worst, std::abs(baseline[i] - avx2[i + 1]));
+  EXPECT_LT(worst, 1e-6f) << "fused multiply-adds round differently, by well under a micrometre";
+  EXPECT_GT(std::abs(baseline[3 * n * 3] - m.positions[0].x), 1e-4f) << "frame 3 moved";
+#else
+  GTEST_SKIP() << "the AVX2 loop is built on x86-64 with GCC or Clang only";
+#endif
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtx/quaternion.hpp>
 
+#include "circular_kernel.hpp"
 #include "head_anatomy.hpp"
 #include "rovis/core/error.hpp"
 
@@ -32,14 +33,6 @@ constexpr float kOpposed = 0.95f * kPi;
 constexpr float kDoubtful = 0.15f;
 constexpr float kTrusted = 0.35f;
 
-// sin and cos of x in [-pi/2, pi/2] by their Taylor series (errors below 6e-8 and 7e-9):
-// branch-free, so that the evaluation loops vectorise, which the library's sinf does not.
-inline void half_angle_sincos(float x, float& s, float& c) {
-  const float x2 = x * x;
-  s = x * (1.0f + x2 * (-1.0f / 6 + x2 * (1.0f / 120 + x2 * (-1.0f / 5040 + x2 * (1.0f / 362880 - x2 / 39916800)))));
-  c = 1.0f + x2 * (-0.5f + x2 * (1.0f / 24 + x2 * (-1.0f / 720 + x2 * (1.0f / 40320 + x2 * (-1.0f / 3628800 + x2 / 479001600)))));
-}
-
 void require_faces(std::size_t vertices, std::span<const std::uint32_t> face_sizes, std::span<const std::uint32_t> face_vertices) {
   std::size_t corners = 0;
   for (std::uint32_t size : face_sizes) corners += size;
@@ -53,64 +46,55 @@ float angle_between(vec3 a, vec3 b) {
   return len > 0.0f ? std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b)) : 0.0f;
 }
 
-// One key at weight w into SoA accumulators x, y, z, for the vertices [first, last). Reduce:
-// bring half the turn into [-pi/2, pi/2] first, needed only when w * angle can pass pi (a
-// weight past 1 keeps going round the circle); only sin^2 and sin*cos of the half turn are
-// used, which whole half turns leave alone.
-template <bool Reduce>
-void add_arc(const ArcKey& key, float w, std::size_t first, std::size_t last, float* x, float* y, float* z) {
-  const float* angle = key.angle.data();
-  for (std::size_t v = first; v < last; ++v) {
-    float half = 0.5f * w * angle[v];
-    if constexpr (Reduce) {
-      const float t = half / kPi;
-      half -= static_cast<float>(static_cast<int>(t + (t >= 0.0f ? 0.5f : -0.5f))) * kPi;
-    }
-    float s, c;
-    half_angle_sincos(half, s, c);
-    const float cos_minus_one = -2.0f * s * s;  // cos(2h) - 1, exact near 0
-    const float sin_full = 2.0f * s * c;
-    const std::size_t i = v - first;
-    x[i] += key.arm_x[v] * cos_minus_one + key.tangent_x[v] * sin_full + w * key.line_x[v];
-    y[i] += key.arm_y[v] * cos_minus_one + key.tangent_y[v] * sin_full + w * key.line_y[v];
-    z[i] += key.arm_z[v] * cos_minus_one + key.tangent_z[v] * sin_full + w * key.line_z[v];
-  }
-}
+namespace kernel = circular_kernel;
 
-void add_arcs(std::span<const ArcKey> keys, std::span<const float> weights, std::size_t first, std::size_t last,
-              float* x, float* y, float* z) {
+// AVX2 with FMA where the CPU has it (about twice the baseline's speed), else the baseline loop.
+kernel::BlockKernel pick_block_kernel() {
+#if defined(ROVIS_HAVE_AVX2_KERNEL)
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return kernel::evaluate_block_avx2;
+#endif
+  return kernel::evaluate_block_baseline;
+}
+const kernel::BlockKernel evaluate_block = pick_block_kernel();
+
+// The keys as the loop reads them, with each block's motion found once per bake.
+struct KernelKeys {
+  std::vector<kernel::ArcColumns> columns;
+  std::vector<kernel::BlockMotion> motion;  // keys x blocks
+};
+
+KernelKeys kernel_keys(std::span<const ArcKey> keys, std::size_t vertices) {
+  const std::size_t blocks = (vertices + kernel::kBlock - 1) / kernel::kBlock;
+  KernelKeys prepared;
+  prepared.motion.resize(keys.size() * blocks, kernel::BlockMotion::still);
   for (std::size_t k = 0; k < keys.size(); ++k) {
-    const float w = weights[k];
-    if (w == 0.0f) continue;
-    if (std::abs(w) * keys[k].max_angle <= kPi) add_arc<false>(keys[k], w, first, last, x, y, z);
-    else add_arc<true>(keys[k], w, first, last, x, y, z);
-  }
-}
-
-// Frames [first, last) of a block of vertices [begin, end): the block's arc data (40 bytes a
-// vertex and key) stays in cache across the frames, so the loop is bound by arithmetic, not by
-// memory (frame by frame over all vertices it was, at about 4 ns a vertex and key).
-constexpr std::size_t kBlock = 1024;
-void evaluate_block(std::span<const glm::vec3> basis, std::span<const ArcKey> keys, std::span<const float> weights,
-                    std::size_t first, std::size_t last, std::size_t begin, std::size_t end, glm::vec3* out) {
-  float x[kBlock], y[kBlock], z[kBlock];
-  const std::size_t n = basis.size(), k = keys.size();
-  for (std::size_t f = first; f < last; ++f) {
-    for (std::size_t v = begin; v < end; ++v) {
-      x[v - begin] = basis[v].x;
-      y[v - begin] = basis[v].y;
-      z[v - begin] = basis[v].z;
+    const ArcKey& key = keys[k];
+    kernel::BlockMotion* motion = prepared.motion.data() + k * blocks;
+    for (std::size_t v = 0; v < vertices; ++v) {
+      kernel::BlockMotion& m = motion[v / kernel::kBlock];
+      if (key.angle[v] != 0.0f) m = kernel::BlockMotion::arcs;
+      else if (m == kernel::BlockMotion::still && (key.line_x[v] != 0.0f || key.line_y[v] != 0.0f || key.line_z[v] != 0.0f))
+        m = kernel::BlockMotion::straight;
     }
-    add_arcs(keys, weights.subspan(f * k, k), begin, end, x, y, z);
-    glm::vec3* frame = out + f * n;
-    for (std::size_t v = begin; v < end; ++v) frame[v] = vec3(x[v - begin], y[v - begin], z[v - begin]);
+    prepared.columns.push_back({key.angle.data(), key.arm_x.data(), key.arm_y.data(), key.arm_z.data(),
+                                key.tangent_x.data(), key.tangent_y.data(), key.tangent_z.data(), key.line_x.data(),
+                                key.line_y.data(), key.line_z.data(), key.max_angle, motion});
   }
+  return prepared;
 }
 
-void evaluate_frame(std::span<const glm::vec3> basis, std::span<const ArcKey> keys, std::span<const float> weights,
-                    glm::vec3* out) {
-  for (std::size_t begin = 0; begin < basis.size(); begin += kBlock)
-    evaluate_block(basis, keys, weights, 0, 1, begin, std::min(basis.size(), begin + kBlock), out);
+// Frames [first, last) of every vertex, block by block: each block goes through all its frames
+// while its arc data is in cache.
+void evaluate_frames(std::span<const glm::vec3> basis, std::span<const kernel::ArcColumns> keys,
+                     std::span<const float> weights, std::size_t first, std::size_t last, glm::vec3* out) {
+  static_assert(sizeof(vec3) == 3 * sizeof(float), "positions are packed xyz triples");
+  kernel::BlockJob job{&basis.data()->x, keys.data(), keys.size(), weights.data(), basis.size(), first, last, 0, 0, &out->x};
+  for (std::size_t begin = 0; begin < basis.size(); begin += kernel::kBlock) {
+    job.begin = begin;
+    job.end = std::min(basis.size(), begin + kernel::kBlock);
+    evaluate_block(job);
+  }
 }
 
 void require_keys(std::span<const glm::vec3> basis, std::span<const ArcKey> keys, std::size_t weights, std::size_t frames) {
@@ -126,11 +110,10 @@ unsigned thread_count(unsigned wanted, std::size_t frames) {
 
 void bake_frames(std::span<const glm::vec3> basis, std::span<const ArcKey> keys, std::span<const float> weights,
                  std::size_t frames, glm::vec3* out, unsigned threads) {
+  const KernelKeys prepared = kernel_keys(keys, basis.size());
   const unsigned count = thread_count(threads, frames);
-  auto work = [&](unsigned t) {  // a contiguous run of frames per thread, block by block
-    const std::size_t first = frames * t / count, last = frames * (t + 1) / count;
-    for (std::size_t begin = 0; begin < basis.size(); begin += kBlock)
-      evaluate_block(basis, keys, weights, first, last, begin, std::min(basis.size(), begin + kBlock), out);
+  auto work = [&](unsigned t) {  // a contiguous run of frames per thread
+    evaluate_frames(basis, prepared.columns, weights, frames * t / count, frames * (t + 1) / count, out);
   };
   std::vector<std::jthread> pool;
   for (unsigned t = 1; t < count; ++t) pool.emplace_back(work, t);
@@ -249,12 +232,14 @@ ArcKey arc_key(std::span<const glm::vec3> basis, std::span<const glm::vec3> targ
         line = (1.0f - linear) * along + linear * d;
       }
     }
-    key.angle[v] = angle;
+    // Without an arm the vertex goes straight: no turn, so the bake needs no trigonometry for it.
+    const bool straight = arm == vec3(0.0f) && tangent == vec3(0.0f);
+    key.angle[v] = straight ? 0.0f : angle;
     key.arm_x[v] = arm.x, key.arm_y[v] = arm.y, key.arm_z[v] = arm.z;
     key.tangent_x[v] = tangent.x, key.tangent_y[v] = tangent.y, key.tangent_z[v] = tangent.z;
     key.line_x[v] = line.x, key.line_y[v] = line.y, key.line_z[v] = line.z;
     key.linear_share[v] = linear;
-    key.max_angle = std::max(key.max_angle, angle);
+    key.max_angle = std::max(key.max_angle, key.angle[v]);
   }
   return key;
 }
@@ -263,7 +248,7 @@ void evaluate_circular(std::span<const glm::vec3> basis, std::span<const ArcKey>
                        std::span<glm::vec3> out) {
   require_keys(basis, keys, weights.size(), 1);
   if (out.size() != basis.size()) throw Error("the output has room for " + std::to_string(out.size()) + " vertices, not " + std::to_string(basis.size()));
-  evaluate_frame(basis, keys, weights, out.data());
+  bake_frames(basis, keys, weights, 1, out.data(), 1);
 }
 
 void bake_circular(std::span<const glm::vec3> basis, std::span<const ArcKey> keys, std::span<const float> weights,
