@@ -40,11 +40,18 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$" AND CMAKE_CXX_COMPILER_ID M
   set_source_files_properties(src/deform/circular_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
   target_compile_definitions(rovis_deform PRIVATE ROVIS_HAVE_AVX2_KERNEL=1)
 endif()
-rovis_stage_library(io SOURCES src/io/json_export.cpp src/io/moho_export.cpp
-  LINKS rovis::tracks rovis::phonology PRIVATE_LINKS nlohmann_json::nlohmann_json)
+# Sound: synthesis (libespeak-ng), audio files (libsndfile, libsamplerate), features (FFTW) and
+# alignment to a recording. It times the engine, so it sits beside io, after tracks.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ROVIS_AUDIO REQUIRED IMPORTED_TARGET espeak-ng sndfile samplerate fftw3f)
+rovis_stage_library(speech SOURCES src/speech/sound.cpp src/speech/synthesis.cpp src/speech/features.cpp
+  src/speech/dtw.cpp src/speech/align.cpp
+  LINKS rovis::tracks PRIVATE_LINKS PkgConfig::ROVIS_AUDIO)
+rovis_stage_library(io SOURCES src/io/json_export.cpp src/io/moho_export.cpp src/io/timing_export.cpp
+  LINKS rovis::tracks rovis::phonology rovis::speech PRIVATE_LINKS nlohmann_json::nlohmann_json)
 
 if(ROVIS_BUILD_CLI)
-  add_executable(rovis_cli cli/main.cpp cli/batch.cpp)
+  add_executable(rovis_cli cli/main.cpp cli/batch.cpp cli/files.cpp cli/sound_commands.cpp)
   set_target_properties(rovis_cli PROPERTIES OUTPUT_NAME rovis)
   target_link_libraries(rovis_cli PRIVATE rovis::io nlohmann_json::nlohmann_json)
   # batch finds Blender's side (the add-on, scripts/batch_worker.py) in this checkout.

@@ -7,6 +7,7 @@
 // under a temporary name and renamed when complete, so a stopped batch resumes where it was:
 // a clip whose outputs exist and whose .json names the same text is skipped.
 #include "batch.hpp"
+#include "files.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -142,16 +143,6 @@ bool done_before(const Options& o, const Clip& c) {
   if (j.is_discarded() || !j.contains("clip")) return false;
   const Json& clip = j["clip"];
   return clip.value("text", "") == c.text && clip.value("speaker", "") == c.speaker && j.value("fps", 0.0) == o.fps;
-}
-
-void write_atomically(const fs::path& path, const std::string& content) {
-  const fs::path partial = path.parent_path() / ("." + path.filename().string() + ".partial");
-  {
-    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-    out << content;
-    if (!out.flush()) throw std::runtime_error("cannot write " + partial.string());
-  }
-  fs::rename(partial, path);
 }
 
 // The core's part: the tracks as JSON (docs/tracks.md), with the clip's line added.

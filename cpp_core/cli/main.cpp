@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "batch.hpp"
+#include "sound_commands.hpp"
 #include "rovis/core/version.hpp"
 #include "rovis/io/json_export.hpp"
 #include "rovis/io/moho_export.hpp"
@@ -29,6 +30,13 @@ constexpr std::string_view kUsage =
     "                       the tracks of TEXT (or stdin): samples at N fps (default 24), or\n"
     "                       Bezier keys within T (default 0.01); moho: Papagayo's MohoSwitch1\n"
     "                       mouths, one per frame change; schemas in docs/tracks.md\n"
+    "  speak TEXT [--voice V] [--wpm N] [--wav F] [--json F] [--textgrid F] [--labels F]\n"
+    "        [--tracks F [--fps N]]\n"
+    "                       say TEXT with espeak-ng (voice ro, ro+m3, ro+f2...): the WAV, its\n"
+    "                       word and phoneme times, and tracks timed to it\n"
+    "  align VOICE.wav TEXT [--json F] [--textgrid F] [--labels F] [--tracks F [--fps N]]\n"
+    "                       time TEXT to a recording of it (any format libsndfile reads):\n"
+    "                       JSON (stdout by default), Praat TextGrid, Audacity labels, tracks\n"
     "\n"
     "options:\n"
     "  -h, --help     show this help and exit\n"
@@ -152,6 +160,8 @@ int main(int argc, char** argv) {
     }
     if (command == "tracks") return tracks_command(argc, argv);
     if (command == "batch") return rovis::cli::batch_command(argc, argv);
+    if (command == "speak") return rovis::cli::speak_command(argc, argv);
+    if (command == "align") return rovis::cli::align_command(argc, argv);
   } catch (const std::invalid_argument& e) {  // bad options, also from std::stod
     std::fprintf(stderr, "rovis %.*s: %s\n", static_cast<int>(command.size()), command.data(), e.what());
     return 2;

@@ -31,7 +31,8 @@ Model parse_model(std::string_view name) {
   throw Error("unknown coarticulation model '" + std::string(name) + "'; use paper or cohen-massaro");
 }
 
-Tracks animate(const Utterance& u, const AnimationSettings& settings) {
+namespace {
+std::vector<Segment> engine_segments(const Utterance& u, const AnimationSettings& settings) {
   const Inventory& inventory = Inventory::romanian();
   double rate = settings.rate;
   if (settings.syllables_per_second < 0.0) throw Error("syllables per second must be positive");
@@ -46,7 +47,83 @@ Tracks animate(const Utterance& u, const AnimationSettings& settings) {
   }
   std::vector<Segment> segments = time_segments(u, TimingSettings{rate}, inventory);
   if (settings.model == Model::Paper) apply_context_rules(segments, u);
+  return segments;
+}
+}  // namespace
 
+Tracks animate(const Utterance& u, const AnimationSettings& settings) {
+  return Tracks::from_segments(u, engine_segments(u, settings), settings, nullptr, {});
+}
+
+namespace {
+// A piecewise-linear, increasing map from engine time to sound time through anchor pairs; slope
+// 1 before the first and after the last.
+class TimeWarp {
+ public:
+  void anchor(Seconds engine, Seconds sound) {
+    // Anchors that would make time run backwards (or stand still) are dropped.
+    if (!from_.empty() && (engine.count() <= from_.back() + 1e-6 || sound.count() <= to_.back() + 1e-6)) return;
+    from_.push_back(engine.count());
+    to_.push_back(sound.count());
+  }
+  Seconds operator()(Seconds engine) const {
+    const double x = engine.count();
+    if (from_.empty()) return engine;
+    if (x <= from_.front()) return Seconds{std::max(0.0, to_.front() + (x - from_.front()))};  // sound starts at 0
+    if (x >= from_.back()) return Seconds{to_.back() + (x - from_.back())};
+    const std::size_t i = static_cast<std::size_t>(std::upper_bound(from_.begin(), from_.end(), x) - from_.begin());
+    const double f = (x - from_[i - 1]) / (from_[i] - from_[i - 1]);
+    return Seconds{to_[i - 1] + f * (to_[i] - to_[i - 1])};
+  }
+  void apply(Occurrence& o) const { o.t1 = (*this)(o.t1), o.t2 = (*this)(o.t2), o.t3 = (*this)(o.t3), o.t4 = (*this)(o.t4); }
+
+ private:
+  std::vector<double> from_, to_;
+};
+
+// Silences between words shorter than this are a consonant's closure or a breath, not a pause.
+constexpr double kRestGap = 0.15;
+}  // namespace
+
+Tracks animate(const Utterance& u, const PhonemeTimes& times, const AnimationSettings& settings) {
+  const std::size_t n = u.phonemes.size();
+  if (times.start.size() != n || times.end.size() != n)
+    throw Error("expected times for " + std::to_string(n) + " phonemes, got " + std::to_string(times.start.size()) + " starts and " +
+                std::to_string(times.end.size()) + " ends");
+  for (std::size_t p = 0; p < n; ++p) {
+    if (!(times.start[p] <= times.end[p]) || !std::isfinite(times.end[p].count()) || times.start[p].count() < 0.0)
+      throw Error("phoneme " + std::to_string(p) + " has the times " + std::to_string(times.start[p].count()) + " to " + std::to_string(times.end[p].count()));
+    if (p > 0 && times.start[p] < times.start[p - 1] - Seconds{1e-6})
+      throw Error("phoneme " + std::to_string(p) + " starts before phoneme " + std::to_string(p - 1));
+  }
+  std::vector<Segment> segments = engine_segments(u, settings);
+  TimeWarp warp;
+  std::vector<Occurrence> rests;
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    const Segment& s = segments[i];
+    const std::uint32_t p = s.phoneme;
+    warp.anchor(s.lips.t2, times.start[p]);
+    const bool word_ends = !s.pause && i + 1 < segments.size() && !segments[i + 1].pause && u.phonemes[segments[i + 1].phoneme].word != u.phonemes[p].word;
+    if (!word_ends) continue;
+    const Seconds gap = times.start[segments[i + 1].phoneme] - times.end[p];
+    if (gap.count() < kRestGap) continue;
+    // A silence the text has no pause for: the word's hold ends when its sound does, and the
+    // mouth rests in between like at a pause.
+    warp.anchor(s.lips.t3, times.end[p]);
+    const Seconds ease{std::min(0.1, gap.count() / 4)};
+    rests.push_back({times.end[p], times.end[p] + ease, times.start[segments[i + 1].phoneme] - ease, times.start[segments[i + 1].phoneme], 1.0, 1.0, 1.0});
+  }
+  for (Segment& s : segments) {
+    warp.apply(s.lips);
+    warp.apply(s.tongue_knots);
+    if (s.palatal) warp.apply(s.palatal_knots);
+  }
+  return Tracks::from_segments(u, segments, settings, &times, rests);
+}
+
+Tracks Tracks::from_segments(const Utterance& u, const std::vector<Segment>& segments, const AnimationSettings& settings,
+                             const PhonemeTimes* times, const std::vector<Occurrence>& rests) {
+  const Inventory& inventory = Inventory::romanian();
   Tracks t;
   t.channels = inventory.channels();
   t.tracks.resize(t.channels.size());
@@ -56,7 +133,18 @@ Tracks animate(const Utterance& u, const AnimationSettings& settings) {
     if (s.has_tongue) t.tracks[s.tongue].occurrences.push_back(s.tongue_knots);
     if (s.palatal) t.tracks[s.palatal_viseme].occurrences.push_back(s.palatal_knots);
     t.duration = std::max({t.duration, s.lips.t4, s.tongue_knots.t4, s.palatal ? s.palatal_knots.t4 : Seconds{0.0}});
-    t.phonemes.push_back({s.phoneme, s.lips.t1, s.lips.t3});
+    if (times != nullptr) t.phonemes.push_back({s.phoneme, times->start[s.phoneme], times->end[s.phoneme]});
+    else t.phonemes.push_back({s.phoneme, s.lips.t1, s.lips.t3});
+    t.duration = std::max(t.duration, t.phonemes.back().end);
+  }
+  std::size_t sil = 0;
+  while (sil < t.channels.size() && t.channels[sil].name != "viseme.sil") ++sil;
+  if (!rests.empty()) {
+    if (sil == t.channels.size()) throw DataError("visemes.tsv", 0, "viseme.sil is missing");
+    for (const Occurrence& o : rests) {
+      t.tracks[sil].occurrences.push_back(o);
+      t.duration = std::max(t.duration, o.t4);
+    }
   }
   std::vector<std::pair<Seconds, Seconds>> phoneme_times;
   for (const auto& p : t.phonemes) phoneme_times.emplace_back(p.start, p.end);
@@ -75,6 +163,10 @@ Tracks animate(const Utterance& u, const AnimationSettings& settings) {
       const double centre = (s.lips.t2 + s.lips.t3).count() / 2;
       const double before = std::max(1e-3, centre - s.lips.t1.count()), after = std::max(1e-3, s.lips.t4.count() - centre);
       t.dominances_.push_back({s.viseme, centre, s.lips.alpha, 1.0 / before, 1.0 / after});
+    }
+    for (const Occurrence& o : rests) {
+      const double centre = (o.t2 + o.t3).count() / 2;
+      t.dominances_.push_back({sil, centre, 1.0, 1.0 / std::max(1e-3, centre - o.t1.count()), 1.0 / std::max(1e-3, o.t4.count() - centre)});
     }
     std::sort(t.dominances_.begin(), t.dominances_.end(), [](const auto& a, const auto& b) { return a.centre < b.centre; });
   }

@@ -52,6 +52,12 @@ struct AnimationSettings {
   ExpressionSettings expressions;
 };
 
+// Times from outside the engine (a recording, the synthesizer, label files) for every phoneme of
+// an utterance, pauses included, in seconds from the start of the sound.
+struct PhonemeTimes {
+  std::vector<Seconds> start, end;
+};
+
 class Tracks {
  public:
   std::vector<Channel> channels;        // name, group (viseme tongue emotion eyes brows mouth), articulation
@@ -73,6 +79,11 @@ class Tracks {
 
  private:
   friend Tracks animate(const Utterance& u, const AnimationSettings& settings);
+  friend Tracks animate(const Utterance& u, const PhonemeTimes& times, const AnimationSettings& settings);
+  // The tracks of timed segments; `times` (may be null) replaces the timeline's phoneme times,
+  // and `rests` are extra occurrences of viseme.sil (silences the text has no pause for).
+  static Tracks from_segments(const Utterance& u, const std::vector<Segment>& segments, const AnimationSettings& settings,
+                              const PhonemeTimes* times, const std::vector<Occurrence>& rests);
   friend KeySet fit_keys(const Tracks& tracks, double tolerance);  // reads the groups and reaches
   void index_occurrences();            // sorts and records each channel's longest occurrence
   std::vector<Seconds> longest_;       // per channel, the longest t4 - t1
@@ -102,6 +113,14 @@ class Tracks {
 
 // The engine: timing, context rules, tracks. Throws rovis::Error for bad settings.
 Tracks animate(const Utterance& u, const AnimationSettings& settings = {});
+
+// The engine timed to a sound: the same segments and context rules, then time-warped so that
+// each phoneme's hold starts at its given start (and a word before a silence ends at its end);
+// the phonemes' durations stretch to fit and the coarticulation between them stays. A silence
+// between words that the text has no pause for closes the mouth like one. The timeline's words
+// and phonemes carry the given times. Throws rovis::Error when the times do not cover the
+// utterance's phonemes or run backwards.
+Tracks animate(const Utterance& u, const PhonemeTimes& times, const AnimationSettings& settings = {});
 
 // Equation 5, sum of a group's weights <= 1: when the raw weights sum above 1, the priority
 // channels keep theirs and the others share what is left in proportion. For the visemes the lip

@@ -1,0 +1,15 @@
+#pragma once
+// Stage "io": an alignment's word and phoneme times for people and other tools: JSON (schema in
+// docs/audio.md), Praat TextGrid (tiers "words" and "phones") and Audacity labels (one word a line).
+#include <string>
+
+#include "rovis/phonology/phonemize.hpp"
+#include "rovis/speech/align.hpp"
+
+namespace rovis {
+
+std::string alignment_to_json(const Utterance& u, const Alignment& a);
+std::string alignment_to_textgrid(const Utterance& u, const Alignment& a);
+std::string alignment_to_audacity(const Utterance& u, const Alignment& a);
+
+}  // namespace rovis

@@ -1,0 +1,99 @@
+// Alignment times as JSON, TextGrid and Audacity labels (rovis/io/timing_export.hpp).
+#include "rovis/io/timing_export.hpp"
+
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "rovis/text/normalize.hpp"
+
+namespace rovis {
+namespace {
+
+std::string word_text(const Utterance& u, std::size_t w) { return to_utf8(u.script.word(u.script.tokens[u.words[w].token])); }
+
+std::string seconds(Seconds t) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.4f", t.count());
+  return buffer;
+}
+
+// TextGrid strings double their quotes.
+std::string textgrid_string(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+struct Interval {
+  Seconds start, end;
+  std::string text;
+};
+
+// A tier's intervals cover [0, duration] without gaps: the gaps become empty intervals.
+std::string tier(const std::string& name, const std::vector<Interval>& marks, Seconds duration, std::size_t number) {
+  std::vector<Interval> all;
+  Seconds at{0.0};
+  for (const Interval& m : marks) {
+    if (m.end <= m.start) continue;
+    if (m.start > at + Seconds{1e-6}) all.push_back({at, m.start, ""});
+    all.push_back({std::max(at, m.start), m.end, m.text});
+    at = m.end;
+  }
+  if (duration > at + Seconds{1e-6}) all.push_back({at, duration, ""});
+  std::string out = "    item [" + std::to_string(number) + "]:\n        class = \"IntervalTier\"\n        name = " + textgrid_string(name) +
+                    "\n        xmin = 0\n        xmax = " + seconds(duration) + "\n        intervals: size = " + std::to_string(all.size()) + "\n";
+  for (std::size_t i = 0; i < all.size(); ++i)
+    out += "        intervals [" + std::to_string(i + 1) + "]:\n            xmin = " + seconds(all[i].start) + "\n            xmax = " +
+           seconds(all[i].end) + "\n            text = " + textgrid_string(all[i].text) + "\n";
+  return out;
+}
+
+}  // namespace
+
+std::string alignment_to_json(const Utterance& u, const Alignment& a) {
+  nlohmann::ordered_json j;
+  j["format"] = "rovis.alignment";
+  j["version"] = 1;
+  j["duration"] = a.duration.count();
+  nlohmann::ordered_json words = nlohmann::ordered_json::array();
+  for (std::size_t w = 0; w < u.words.size(); ++w)
+    words.push_back({{"text", word_text(u, w)}, {"start", a.times.word_start[w].count()}, {"end", a.times.word_end[w].count()},
+                     {"confidence", a.word_confidence[w]}, {"span", {u.words[w].source.begin, u.words[w].source.end}}});
+  j["words"] = words;
+  nlohmann::ordered_json phonemes = nlohmann::ordered_json::array();
+  for (std::size_t p = 0; p < u.phonemes.size(); ++p) {
+    const Phoneme& ph = u.phonemes[p];
+    const bool pause = ph.phoneme_class == PhonemeClass::Pause;
+    phonemes.push_back({{"ipa", std::string(ph.ipa)}, {"start", a.times.phonemes.start[p].count()}, {"end", a.times.phonemes.end[p].count()},
+                        {"word", pause ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(ph.word)}});
+  }
+  j["phonemes"] = phonemes;
+  nlohmann::ordered_json silences = nlohmann::ordered_json::array();
+  for (const auto& [s0, s1] : a.silences) silences.push_back({s0.count(), s1.count()});
+  j["silences"] = silences;
+  nlohmann::ordered_json diagnostics = nlohmann::ordered_json::array();
+  for (const Diagnostic& d : a.diagnostics) diagnostics.push_back(d.message);
+  j["diagnostics"] = diagnostics;
+  return j.dump(1);
+}
+
+std::string alignment_to_textgrid(const Utterance& u, const Alignment& a) {
+  std::vector<Interval> words, phones;
+  for (std::size_t w = 0; w < u.words.size(); ++w) words.push_back({a.times.word_start[w], a.times.word_end[w], word_text(u, w)});
+  for (std::size_t p = 0; p < u.phonemes.size(); ++p)
+    if (u.phonemes[p].phoneme_class != PhonemeClass::Pause)
+      phones.push_back({a.times.phonemes.start[p], a.times.phonemes.end[p], std::string(u.phonemes[p].ipa)});
+  Seconds duration = a.duration;
+  for (const Interval& i : words) duration = std::max(duration, i.end);
+  return "File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n\nxmin = 0\nxmax = " + seconds(duration) +
+         "\ntiers? <exists>\nsize = 2\nitem []:\n" + tier("words", words, duration, 1) + tier("phones", phones, duration, 2);
+}
+
+std::string alignment_to_audacity(const Utterance& u, const Alignment& a) {
+  std::string out;
+  for (std::size_t w = 0; w < u.words.size(); ++w)
+    out += seconds(a.times.word_start[w]) + "\t" + seconds(a.times.word_end[w]) + "\t" + word_text(u, w) + "\n";
+  return out;
+}
+
+}  // namespace rovis

@@ -1,0 +1,158 @@
+// Timing an utterance to a recorded voice (rovis/speech/align.hpp).
+#include "rovis/speech/align.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include "rovis/speech/dtw.hpp"
+#include "rovis/speech/features.hpp"
+
+namespace rovis {
+namespace {
+
+constexpr double kHop = Features::kHop;
+constexpr std::size_t kMargin = 5;  // frames of silence kept round the speech on both sides
+
+// Synthesized time -> recorded time along the warp path: each synthesized frame's mean recorded
+// frame, interpolated between frames; outside the path, time runs on at the same rate.
+class PathMap {
+ public:
+  explicit PathMap(const WarpPath& path) : first_(path.a.front()) {
+    const std::size_t frames = path.a.back() - first_ + 1;
+    std::vector<double> sum(frames, 0.0), count(frames, 0.0);
+    for (std::size_t k = 0; k < path.a.size(); ++k) sum[path.a[k] - first_] += path.b[k], count[path.a[k] - first_] += 1.0;
+    mean_.resize(frames);
+    for (std::size_t i = 0; i < frames; ++i) mean_[i] = sum[i] / count[i];
+  }
+  Seconds operator()(Seconds synthesized) const {
+    const double x = synthesized.count() / kHop - static_cast<double>(first_);
+    if (x <= 0.0) return Seconds{std::max(0.0, (mean_.front() + x) * kHop)};
+    if (x >= static_cast<double>(mean_.size() - 1)) return Seconds{(mean_.back() + x - static_cast<double>(mean_.size() - 1)) * kHop};
+    const auto i = static_cast<std::size_t>(x);
+    const double f = x - static_cast<double>(i);
+    return Seconds{(mean_[i] * (1.0 - f) + mean_[i + 1] * f) * kHop};
+  }
+
+ private:
+  std::size_t first_;
+  std::vector<double> mean_;
+};
+
+// Moves `t` from the word's interval [from0, from1] to [to0, to1], in proportion.
+Seconds rescaled(Seconds t, Seconds from0, Seconds from1, Seconds to0, Seconds to1) {
+  if (from1 <= from0) return to0;
+  return to0 + (t - from0) * ((to1 - to0) / (from1 - from0));
+}
+
+}  // namespace
+
+Alignment align_recording(const Utterance& u, const Sound& recording, const AlignSettings& settings) {
+  if (u.words.empty()) throw Error("the text has no words to align");
+  const Synthesis tts = synthesize(u, settings.voice);
+  const Features a = speech_features(resampled(tts.sound, kAnalysisRate));
+  const Features b = speech_features(resampled(recording, kAnalysisRate));
+  const auto [b_first, b_last] = speech_span(b);
+  if (b_first > b_last) throw Error("the recording has no speech in it: it is silent or empty");
+  auto [a_first, a_last] = speech_span(a);
+  if (a_first > a_last) a_first = 0, a_last = a.frames() - 1;
+  const std::size_t a0 = a_first >= kMargin ? a_first - kMargin : 0, a1 = std::min(a.frames(), a_last + 1 + kMargin);
+  const std::size_t b0 = b_first >= kMargin ? b_first - kMargin : 0, b1 = std::min(b.frames(), b_last + 1 + kMargin);
+  const WarpPath path = warp_features(a, a0, a1, b, b0, b1, settings.radius);
+  const PathMap to_recording(path);
+
+  Alignment out;
+  out.duration = Seconds{recording.seconds()};
+  out.silences = silences(b, settings.shortest_pause);
+  const std::size_t words = u.words.size();
+  std::vector<Seconds> mapped_start(words), mapped_end(words);
+  for (std::size_t w = 0; w < words; ++w) {
+    mapped_start[w] = to_recording(tts.times.word_start[w]);
+    mapped_end[w] = std::max(mapped_start[w], to_recording(tts.times.word_end[w]));
+  }
+  std::vector<Seconds> start = mapped_start, end = mapped_end;
+  // Silences inside the speech mark pauses: the nearest word boundary moves to their edges.
+  const Seconds speech_start{static_cast<double>(b_first) * kHop}, speech_end{static_cast<double>(b_last + 1) * kHop};
+  std::vector<bool> snapped(words, false);
+  for (const auto& [s0, s1] : out.silences) {
+    if (s0 <= speech_start || s1 >= speech_end) continue;
+    const Seconds centre = (s0 + s1) / 2.0;
+    std::size_t best = words;
+    double distance = std::max(0.25, (s1 - s0).count() / 2 + 0.15);
+    for (std::size_t w = 0; w + 1 < words; ++w) {
+      const double d = std::abs(((end[w] + start[w + 1]) / 2.0 - centre).count());
+      if (!snapped[w] && d < distance) distance = d, best = w;
+    }
+    if (best == words) continue;
+    snapped[best] = true;
+    end[best] = s0;
+    start[best + 1] = s1;
+  }
+  if (std::abs((start.front() - speech_start).count()) < 0.3) start.front() = speech_start;
+  if (std::abs((end.back() - speech_end).count()) < 0.3) end.back() = speech_end;
+  for (std::size_t w = 0; w < words; ++w) {  // keep the words in order after the moves
+    if (w > 0) start[w] = std::max(start[w], end[w - 1]);
+    end[w] = std::max(end[w], start[w]);
+  }
+  out.times.word_start = start;
+  out.times.word_end = end;
+
+  // Phonemes: carried across the path, then moved with their word.
+  const std::size_t n = u.phonemes.size();
+  out.times.phonemes.start.assign(n, Seconds{0.0});
+  out.times.phonemes.end.assign(n, Seconds{0.0});
+  for (std::size_t w = 0; w < words; ++w)
+    for (std::uint32_t p = u.words[w].phonemes_begin; p < u.words[w].phonemes_end; ++p) {
+      auto move = [&](Seconds t) { return std::clamp(rescaled(to_recording(t), mapped_start[w], mapped_end[w], start[w], end[w]), start[w], end[w]); };
+      out.times.phonemes.start[p] = move(tts.times.phonemes.start[p]);
+      out.times.phonemes.end[p] = std::max(out.times.phonemes.start[p], move(tts.times.phonemes.end[p]));
+    }
+  for (std::size_t p = 0; p < n; ++p) {
+    if (u.phonemes[p].phoneme_class != PhonemeClass::Pause) continue;
+    const std::uint32_t next = u.phonemes[p].word;  // a pause belongs to the word after it
+    const Seconds before = next > 0 && next <= words ? end[next - 1] : Seconds{0.0};
+    const Seconds after = next < words ? start[next] : out.duration;
+    out.times.phonemes.start[p] = before;
+    out.times.phonemes.end[p] = std::max(before, after);
+  }
+
+  // Confidence: how well the word's frames matched, against the whole path's median.
+  std::vector<float> costs = path.cost;
+  std::nth_element(costs.begin(), costs.begin() + static_cast<std::ptrdiff_t>(costs.size() / 2), costs.end());
+  const double median = std::max(1e-6f, costs[costs.size() / 2]);
+  const double synthesized = static_cast<double>(a_last + 1 - a_first) * kHop, recorded = (speech_end - speech_start).count();
+  const double ratio = recorded / std::max(1e-3, synthesized);
+  out.word_confidence.assign(words, 0.0);
+  for (std::size_t w = 0; w < words; ++w) {
+    const auto first = static_cast<std::uint32_t>(tts.times.word_start[w].count() / kHop), last = static_cast<std::uint32_t>(tts.times.word_end[w].count() / kHop);
+    double sum = 0.0, count = 0.0;
+    for (std::size_t k = 0; k < path.a.size(); ++k)
+      if (path.a[k] >= first && path.a[k] <= last) sum += path.cost[k], count += 1.0;
+    double c = count > 0.0 ? std::exp(-1.5 * std::max(0.0, sum / count / median - 1.0)) : 0.0;
+    // A word squeezed or stretched far beyond the recording's pace is suspect.
+    const double own = (end[w] - start[w]).count() / std::max(1e-3, (tts.times.word_end[w] - tts.times.word_start[w]).count()) / ratio;
+    if (own < 1.0 / 3.0 || own > 3.0) c *= 0.5;
+    out.word_confidence[w] = c;
+  }
+  if (ratio > 2.5 || ratio < 0.4) {
+    const std::string what = ratio > 2.5 ? "the recording's speech lasts " + std::to_string(ratio).substr(0, 4) + " times the text's: is the text missing words?"
+                                         : "the text takes " + std::to_string(1.0 / ratio).substr(0, 4) + " times longer to say than the recording's speech: does the recording hold all of it?";
+    out.diagnostics.push_back({Diagnostic::Severity::Warning, "alignment: " + what, {}});
+    for (double& c : out.word_confidence) c *= ratio > 5.0 || ratio < 0.2 ? 0.2 : 0.5;
+  }
+  const double mean = std::accumulate(out.word_confidence.begin(), out.word_confidence.end(), 0.0) / static_cast<double>(words);
+  if (mean < 0.35)
+    out.diagnostics.push_back({Diagnostic::Severity::Warning, "alignment: low confidence (" + std::to_string(mean).substr(0, 4) + "): check that the text is what the recording says", {}});
+  return out;
+}
+
+Alignment synthesis_alignment(const Synthesis& synthesis) {
+  Alignment out;
+  out.times = synthesis.times;
+  out.word_confidence.assign(synthesis.times.word_start.size(), 1.0);
+  out.duration = Seconds{synthesis.sound.seconds()};
+  return out;
+}
+
+}  // namespace rovis

@@ -1,0 +1,92 @@
+// Reading, resampling and writing sound (rovis/speech/sound.hpp).
+#include "rovis/speech/sound.hpp"
+
+#include <samplerate.h>
+#include <sndfile.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "rovis/core/error.hpp"
+
+namespace rovis {
+namespace {
+
+struct CloseSoundFile {
+  void operator()(SNDFILE* file) const { sf_close(file); }
+};
+using SoundFile = std::unique_ptr<SNDFILE, CloseSoundFile>;
+
+void require_rate(int rate, const std::string& what) {
+  if (rate < kMinimumRate || rate > kMaximumRate)
+    throw Error(what + " has a sample rate of " + std::to_string(rate) + " Hz; RoVis reads " +
+                std::to_string(kMinimumRate) + " to " + std::to_string(kMaximumRate) + " Hz");
+}
+
+}  // namespace
+
+Sound read_sound(const std::filesystem::path& path) {
+  SF_INFO info{};
+  SoundFile file(sf_open(path.c_str(), SFM_READ, &info));
+  if (!file) throw Error("cannot read the audio file " + path.string() + ": " + sf_strerror(nullptr));
+  require_rate(info.samplerate, path.string());
+  if (info.frames <= 0 || info.channels <= 0) throw Error(path.string() + " holds no audio samples");
+  const auto channels = static_cast<std::size_t>(info.channels);
+  Sound sound{info.samplerate, {}};
+  sound.samples.reserve(static_cast<std::size_t>(info.frames));
+  std::vector<float> block(4096 * channels);
+  for (;;) {
+    const sf_count_t frames = sf_readf_float(file.get(), block.data(), 4096);
+    if (frames <= 0) break;
+    for (sf_count_t f = 0; f < frames; ++f) {
+      float sum = 0.0f;
+      for (std::size_t c = 0; c < channels; ++c) sum += block[static_cast<std::size_t>(f) * channels + c];
+      sound.samples.push_back(sum / static_cast<float>(channels));
+    }
+  }
+  if (sf_error(file.get()) != SF_ERR_NO_ERROR) throw Error("cannot read the audio file " + path.string() + ": " + sf_strerror(file.get()));
+  if (sound.samples.empty()) throw Error(path.string() + " holds no audio samples");
+  return sound;
+}
+
+Sound resampled(const Sound& sound, int rate) {
+  require_rate(rate, "the asked rate");
+  require_rate(sound.rate, "the sound");
+  if (sound.rate == rate || sound.samples.empty()) return Sound{rate, sound.samples};
+  const double ratio = static_cast<double>(rate) / sound.rate;
+  Sound out{rate, std::vector<float>(static_cast<std::size_t>(std::ceil(static_cast<double>(sound.samples.size()) * ratio)) + 16)};
+  SRC_DATA data{};
+  data.data_in = sound.samples.data();
+  data.input_frames = static_cast<long>(sound.samples.size());
+  data.data_out = out.samples.data();
+  data.output_frames = static_cast<long>(out.samples.size());
+  data.src_ratio = ratio;
+  // SINC_FASTEST keeps speech below 8 kHz clean (its band edge is 80% of Nyquist), at
+  // hundreds of times real time.
+  if (const int status = src_simple(&data, SRC_SINC_FASTEST, 1); status != 0)
+    throw Error(std::string("cannot resample the sound: ") + src_strerror(status));
+  out.samples.resize(static_cast<std::size_t>(data.output_frames_gen));
+  return out;
+}
+
+void write_wav(const std::filesystem::path& path, const Sound& sound) {
+  require_rate(sound.rate, "the sound");
+  const std::filesystem::path partial = path.string() + ".partial";
+  {
+    SF_INFO info{};
+    info.samplerate = sound.rate;
+    info.channels = 1;
+    info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
+    SoundFile file(sf_open(partial.c_str(), SFM_WRITE, &info));
+    if (!file) throw Error("cannot write " + path.string() + ": " + sf_strerror(nullptr));
+    sf_command(file.get(), SFC_SET_CLIPPING, nullptr, SF_TRUE);
+    const auto count = static_cast<sf_count_t>(sound.samples.size());
+    if (sf_writef_float(file.get(), sound.samples.data(), count) != count)
+      throw Error("cannot write " + path.string() + ": " + sf_strerror(file.get()));
+  }
+  std::filesystem::rename(partial, path);
+}
+
+}  // namespace rovis

@@ -1,0 +1,278 @@
+// Speech from libespeak-ng and its timing on RoVis's phonemes (rovis/speech/synthesis.hpp).
+#include "rovis/speech/synthesis.hpp"
+
+#include <espeak-ng/speak_lib.h>
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <limits>
+#include <mutex>
+
+#include "rovis/core/error.hpp"
+#include "rovis/text/normalize.hpp"
+
+namespace rovis {
+namespace {
+
+// What the callback collects during one espeak_Synth.
+struct Collected {
+  std::vector<float> samples;
+  struct Event {
+    int milliseconds;
+    int text_position;  // 1-based code point in the text given to espeak
+    std::string ipa;
+  };
+  std::vector<Event> phonemes;
+};
+
+int collect(short* wav, int count, espeak_EVENT* events) {
+  auto* into = static_cast<Collected*>(events->user_data);
+  if (wav != nullptr && count > 0)
+    for (int i = 0; i < count; ++i) into->samples.push_back(static_cast<float>(wav[i]) / 32768.0f);
+  for (espeak_EVENT* e = events; e->type != espeakEVENT_LIST_TERMINATED; ++e)
+    if (e->type == espeakEVENT_PHONEME)
+      into->phonemes.push_back({e->audio_position, e->text_position, std::string(e->id.string, strnlen(e->id.string, sizeof e->id.string))});
+  return 0;
+}
+
+// espeak-ng keeps one global synthesizer: it is set up once, and calls take turns.
+std::mutex& espeak_lock() {
+  static std::mutex lock;
+  return lock;
+}
+
+int espeak_rate() {
+  static const int rate = [] {
+    const int r = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, nullptr,
+                                    espeakINITIALIZE_PHONEME_EVENTS | espeakINITIALIZE_PHONEME_IPA | espeakINITIALIZE_DONT_EXIT);
+    if (r > 0) espeak_SetSynthCallback(collect);
+    return r;
+  }();
+  if (rate <= 0) throw Error("espeak-ng cannot start: is its data installed (Debian package espeak-ng-data)?");
+  return rate;
+}
+
+// The capital of a Romanian small letter (the words come lower case from the front end).
+char32_t capital(char32_t c) {
+  if (c >= U'a' && c <= U'z') return c - U'a' + U'A';
+  static constexpr std::array<std::pair<char32_t, char32_t>, 7> kCapitals = {
+      {{U'ă', U'Ă'}, {U'â', U'Â'}, {U'î', U'Î'}, {U'ș', U'Ș'}, {U'ț', U'Ț'}, {U'ş', U'Ş'}, {U'ţ', U'Ţ'}}};
+  for (const auto& [small, big] : kCapitals)
+    if (c == small) return big;
+  return c;
+}
+
+// The text espeak-ng reads: the words as spoken, a comma or a full stop where the utterance
+// pauses. `first` gets each word's first code point (1-based, as espeak counts).
+std::string espeak_text(const Utterance& u, std::vector<int>& first) {
+  std::string text;
+  int position = 1;
+  auto add = [&](std::string_view s, std::size_t code_points) {
+    text += s;
+    position += static_cast<int>(code_points);
+  };
+  std::uint32_t next_phoneme = 0;
+  first.assign(u.words.size(), -1);
+  for (std::uint32_t w = 0; w < u.words.size(); ++w) {
+    const Word& word = u.words[w];
+    double pause = 0.0;
+    for (; next_phoneme < word.phonemes_begin; ++next_phoneme)
+      if (u.phonemes[next_phoneme].phoneme_class == PhonemeClass::Pause) pause += u.phonemes[next_phoneme].pause_seconds;
+    next_phoneme = std::max(next_phoneme, word.phonemes_end);
+    if (w > 0) pause > 0.35 ? add(". ", 2) : pause > 0.0 ? add(", ", 2) : add(" ", 1);
+    std::u32string spoken(u.script.word(u.script.tokens[word.token]));
+    // A capital after a full stop: espeak-ng reads "copii. astăzi" as one sentence.
+    if (w == 0 || pause > 0.35) spoken[0] = capital(spoken[0]);
+    first[w] = position;
+    add(to_utf8(spoken), spoken.size());
+  }
+  text += ".";
+  return text;
+}
+
+// Phonemes compared by their base: stress, length, palatalization and the non-syllabic mark
+// dropped, and espeak-ng's variants mapped onto RoVis's letters.
+std::string phoneme_base(std::string_view ipa) {
+  std::string s;
+  for (std::size_t i = 0; i < ipa.size();) {
+    static constexpr std::array<std::string_view, 5> kMarks = {"\u032F", "\u02B2", "\u02D0", "\u02C8", "\u02CC"};
+    bool mark = false;
+    for (std::string_view m : kMarks)
+      if (ipa.substr(i).starts_with(m)) i += m.size(), mark = true;
+    if (!mark) s += ipa[i++];
+  }
+  static constexpr std::array<std::pair<std::string_view, std::string_view>, 12> kSame = {{
+      {"i\u026A", "i"}, {"\u026A", "i"}, {"j", "i"}, {"w", "u"}, {"\u028A", "u"}, {"\u025B", "e"},
+      {"\u0254", "o"}, {"\u0261", "g"}, {"\u027E", "r"}, {"c", "k"}, {"\u025F", "g"}, {"\u00E6", "a"}}};
+  for (const auto& [from, to] : kSame)
+    if (s == from) return std::string(to);
+  return s;
+}
+
+bool is_vowel_base(std::string_view base) {
+  static constexpr std::array<std::string_view, 7> kVowels = {"a", "e", "i", "o", "u", "\u0259", "\u0268"};
+  return std::find(kVowels.begin(), kVowels.end(), base) != kVowels.end();
+}
+
+struct Interval {
+  double start = 0.0, end = 0.0;
+  bool known = false;
+};
+
+// Spreads [from, to) evenly over the intervals [begin, end) that are not known.
+void spread(std::vector<Interval>& times, std::size_t begin, std::size_t end, double from, double to) {
+  const double step = (to - from) / static_cast<double>(std::max<std::size_t>(1, end - begin));
+  for (std::size_t i = begin; i < end; ++i) times[i] = {from + step * static_cast<double>(i - begin), from + step * static_cast<double>(i - begin + 1), true};
+}
+
+// One word: RoVis's phonemes R against espeak-ng's E by weighted edit distance; each R gets the
+// time of the E it matched, plus the E's espeak inserted after it.
+void time_word(const std::vector<std::string>& rovis, const std::vector<const SpokenPhoneme*>& spoken, std::vector<Interval>& times) {
+  const std::size_t n = rovis.size(), m = spoken.size();
+  std::vector<std::string> bases(m);
+  for (std::size_t j = 0; j < m; ++j) bases[j] = phoneme_base(spoken[j]->ipa);
+  constexpr double kGap = 0.6;
+  auto substitution = [&](std::size_t i, std::size_t j) {
+    if (rovis[i] == bases[j]) return 0.0;
+    return is_vowel_base(rovis[i]) == is_vowel_base(bases[j]) ? 0.4 : 1.0;
+  };
+  std::vector<double> cost((n + 1) * (m + 1));
+  std::vector<std::uint8_t> step((n + 1) * (m + 1));  // 0 match, 1 RoVis only, 2 espeak only
+  auto at = [m](std::size_t i, std::size_t j) { return i * (m + 1) + j; };
+  for (std::size_t i = 0; i <= n; ++i)
+    for (std::size_t j = 0; j <= m; ++j) {
+      if (i == 0 && j == 0) continue;
+      double best = std::numeric_limits<double>::infinity();
+      std::uint8_t how = 0;
+      if (i > 0 && j > 0) best = cost[at(i - 1, j - 1)] + substitution(i - 1, j - 1);
+      if (i > 0 && cost[at(i - 1, j)] + kGap < best) best = cost[at(i - 1, j)] + kGap, how = 1;
+      if (j > 0 && cost[at(i, j - 1)] + kGap < best) best = cost[at(i, j - 1)] + kGap, how = 2;
+      cost[at(i, j)] = best;
+      step[at(i, j)] = how;
+    }
+  std::vector<int> owner(m, -1);  // the RoVis phoneme each espeak phoneme's time goes to
+  for (std::size_t i = n, j = m; i > 0 || j > 0;) {
+    const std::uint8_t how = step[at(i, j)];
+    if (how == 0) owner[--j] = static_cast<int>(--i);
+    else if (how == 1) --i;
+    else --j;  // an espeak phoneme RoVis lacks: resolved below, to its left neighbour
+  }
+  for (std::size_t j = 0; j < m; ++j)
+    if (owner[j] < 0) owner[j] = j > 0 ? owner[j - 1] : -1;
+  for (std::size_t j = m; j-- > 0;)
+    if (owner[j] < 0) owner[j] = j + 1 < m ? owner[j + 1] : -1;
+  for (std::size_t j = 0; j < m; ++j) {
+    if (owner[j] < 0) continue;
+    Interval& t = times[static_cast<std::size_t>(owner[j])];
+    t = t.known ? Interval{std::min(t.start, spoken[j]->start.count()), std::max(t.end, spoken[j]->end.count()), true}
+                : Interval{spoken[j]->start.count(), spoken[j]->end.count(), true};
+  }
+  // RoVis phonemes espeak did not say share the time around them (at least 30 ms each, taken
+  // from their neighbours when the gap is shorter).
+  const double word_start = m > 0 ? spoken.front()->start.count() : 0.0, word_end = m > 0 ? spoken.back()->end.count() : 0.0;
+  for (std::size_t i = 0; i < n;) {
+    if (times[i].known) { ++i; continue; }
+    std::size_t end = i;
+    while (end < n && !times[end].known) ++end;
+    double from = i > 0 ? times[i - 1].end : word_start, to = end < n ? times[end].start : word_end;
+    if (to - from < 0.03 * static_cast<double>(end - i)) {
+      if (i > 0) from = times[i - 1].end = std::max(times[i - 1].start, from - 0.5 * (times[i - 1].end - times[i - 1].start));
+      if (end < n) to = times[end].start = std::min(times[end].end, to + 0.5 * (times[end].end - times[end].start));
+    }
+    spread(times, i, end, from, to);
+    i = end;
+  }
+}
+
+}  // namespace
+
+SpeechTimes match_phonemes(const Utterance& u, const std::vector<SpokenPhoneme>& spoken, Seconds total) {
+  std::vector<std::vector<const SpokenPhoneme*>> by_word(u.words.size());
+  for (const SpokenPhoneme& p : spoken)
+    if (p.word < u.words.size() && !p.ipa.empty()) by_word[p.word].push_back(&p);
+  std::vector<Interval> times(u.phonemes.size());
+  std::vector<Interval> words(u.words.size());
+  for (std::uint32_t w = 0; w < u.words.size(); ++w) {
+    const Word& word = u.words[w];
+    if (by_word[w].empty() || word.phonemes_end == word.phonemes_begin) continue;
+    std::vector<std::string> rovis;
+    for (std::uint32_t p = word.phonemes_begin; p < word.phonemes_end; ++p) rovis.push_back(phoneme_base(u.phonemes[p].ipa));
+    std::vector<Interval> own(rovis.size());
+    time_word(rovis, by_word[w], own);
+    std::copy(own.begin(), own.end(), times.begin() + word.phonemes_begin);
+    words[w] = {own.front().start, own.back().end, true};
+  }
+  // Words espeak-ng did not say: the gap between their neighbours, by phoneme count.
+  for (std::size_t w = 0; w < words.size();) {
+    if (words[w].known) { ++w; continue; }
+    std::size_t end = w;
+    while (end < words.size() && !words[end].known) ++end;
+    const double from = w > 0 ? words[w - 1].end : 0.0, to = end < words.size() ? words[end].start : total.count();
+    double phonemes = 0.0;
+    for (std::size_t k = w; k < end; ++k) phonemes += std::max<std::uint32_t>(1, u.words[k].phonemes_end - u.words[k].phonemes_begin);
+    double at = from;
+    for (std::size_t k = w; k < end; ++k) {
+      const Word& word = u.words[k];
+      const double share = (to - from) * std::max<std::uint32_t>(1, word.phonemes_end - word.phonemes_begin) / phonemes;
+      words[k] = {at, at + share, true};
+      spread(times, word.phonemes_begin, word.phonemes_end, at, at + share);
+      at += share;
+    }
+    w = end;
+  }
+  SpeechTimes out;
+  for (const Interval& w : words) out.word_start.emplace_back(w.start), out.word_end.emplace_back(w.end);
+  // A pause lasts from the end of the word before it to the start of the word after it.
+  for (std::size_t p = 0; p < u.phonemes.size(); ++p) {
+    if (u.phonemes[p].phoneme_class != PhonemeClass::Pause) continue;
+    double before = 0.0;
+    for (std::size_t q = p; q-- > 0;)
+      if (u.phonemes[q].phoneme_class != PhonemeClass::Pause) { before = times[q].end; break; }
+    double after = total.count();
+    for (std::size_t q = p + 1; q < u.phonemes.size(); ++q)
+      if (u.phonemes[q].phoneme_class != PhonemeClass::Pause) { after = times[q].start; break; }
+    times[p] = {before, std::max(before, after), true};
+  }
+  for (const Interval& t : times) out.phonemes.start.emplace_back(t.start), out.phonemes.end.emplace_back(t.end);
+  return out;
+}
+
+Synthesis synthesize(const Utterance& u, const VoiceSettings& voice) {
+  if (voice.words_per_minute < 80 || voice.words_per_minute > 450)
+    throw Error("espeak-ng speaks at 80 to 450 words a minute, not " + std::to_string(voice.words_per_minute));
+  std::vector<int> first;
+  const std::string text = espeak_text(u, first);
+  Collected collected;
+  int rate = 0;
+  {
+    const std::lock_guard<std::mutex> hold(espeak_lock());
+    rate = espeak_rate();
+    if (espeak_SetVoiceByName(voice.voice.c_str()) != EE_OK) throw Error("espeak-ng has no voice '" + voice.voice + "' (try ro, ro+m3, ro+f2)");
+    espeak_SetParameter(espeakRATE, voice.words_per_minute, 0);
+    if (espeak_Synth(text.c_str(), text.size() + 1, 0, POS_CHARACTER, 0, espeakCHARS_UTF8, nullptr, &collected) != EE_OK ||
+        espeak_Synchronize() != EE_OK)
+      throw Error("espeak-ng could not synthesize the text");
+  }
+  Synthesis s;
+  s.sound = Sound{rate, std::move(collected.samples)};
+  const double total = s.sound.seconds();
+  for (std::size_t i = 0; i < collected.phonemes.size(); ++i) {
+    const auto& e = collected.phonemes[i];
+    SpokenPhoneme p;
+    p.ipa = e.ipa;
+    p.start = Seconds{std::min(total, e.milliseconds / 1000.0)};
+    p.end = Seconds{i + 1 < collected.phonemes.size() ? std::min(total, collected.phonemes[i + 1].milliseconds / 1000.0) : total};
+    if (!p.ipa.empty()) {
+      // The word whose letters hold the event's position. espeak-ng sometimes names the space
+      // before a word (after a full stop followed by a small letter), hence the + 1.
+      const auto after = std::upper_bound(first.begin(), first.end(), e.text_position + 1);
+      if (after != first.begin()) p.word = static_cast<std::uint32_t>(after - first.begin() - 1);
+    }
+    s.phonemes.push_back(std::move(p));
+  }
+  s.times = match_phonemes(u, s.phonemes, Seconds{total});
+  return s;
+}
+
+}  // namespace rovis
