@@ -14,6 +14,7 @@ namespace {
 
 constexpr double kHop = Features::kHop;
 constexpr std::size_t kMargin = 5;  // frames of silence kept round the speech on both sides
+constexpr double kLongPause = 0.25;  // seconds: a silence this long is a pause wherever it falls
 
 // Synthesized time -> recorded time along the warp path: each synthesized frame's mean recorded
 // frame, interpolated between frames; outside the path, time runs on at the same rate.
@@ -72,9 +73,13 @@ Alignment align_recording(const Utterance& u, const Sound& recording, const Alig
     mapped_end[w] = std::max(mapped_start[w], to_recording(tts.times.word_end[w]));
   }
   std::vector<Seconds> start = mapped_start, end = mapped_end;
-  // Silences inside the speech mark pauses: the nearest word boundary moves to their edges.
+  // A silence inside the speech is a pause when it is long, or when the synthesizer paused there
+  // too (a weak fricative or a stop's closure is quiet for a while as well). A word boundary the
+  // warp put inside such a silence moves to its edge; boundaries are never pulled into speech,
+  // where a reverberant room's tail would drag them.
   const Seconds speech_start{static_cast<double>(b_first) * kHop}, speech_end{static_cast<double>(b_last + 1) * kHop};
-  std::vector<bool> snapped(words, false);
+  std::vector<bool> tts_pause(words, false);  // after word w
+  for (std::size_t w = 0; w + 1 < words; ++w) tts_pause[w] = (tts.times.word_start[w + 1] - tts.times.word_end[w]).count() >= 0.05;
   for (const auto& [s0, s1] : out.silences) {
     if (s0 <= speech_start || s1 >= speech_end) continue;
     const Seconds centre = (s0 + s1) / 2.0;
@@ -82,15 +87,14 @@ Alignment align_recording(const Utterance& u, const Sound& recording, const Alig
     double distance = std::max(0.25, (s1 - s0).count() / 2 + 0.15);
     for (std::size_t w = 0; w + 1 < words; ++w) {
       const double d = std::abs(((end[w] + start[w + 1]) / 2.0 - centre).count());
-      if (!snapped[w] && d < distance) distance = d, best = w;
+      if (d < distance) distance = d, best = w;
     }
-    if (best == words) continue;
-    snapped[best] = true;
-    end[best] = s0;
-    start[best + 1] = s1;
+    if (best == words || ((s1 - s0).count() < kLongPause && !tts_pause[best])) continue;
+    end[best] = std::min(end[best], s0);
+    start[best + 1] = std::max(start[best + 1], s1);
   }
-  if (std::abs((start.front() - speech_start).count()) < 0.3) start.front() = speech_start;
-  if (std::abs((end.back() - speech_end).count()) < 0.3) end.back() = speech_end;
+  start.front() = std::max(start.front(), std::min(speech_start, start.front() + Seconds{0.3}));
+  end.back() = std::min(end.back(), std::max(speech_end, end.back() - Seconds{0.3}));
   for (std::size_t w = 0; w < words; ++w) {  // keep the words in order after the moves
     if (w > 0) start[w] = std::max(start[w], end[w - 1]);
     end[w] = std::max(end[w], start[w]);
