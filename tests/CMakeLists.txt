@@ -6,7 +6,7 @@
 #   blender-official the same inside PyPI's official bpy build, installed as an extension
 include(GoogleTest)
 
-foreach(stage core text phonology coarticulation tracks deform io)
+foreach(stage core text phonology coarticulation tracks deform speech io)
   add_executable(${stage}_test cpp/${stage}_test.cpp)
   target_link_libraries(${stage}_test PRIVATE rovis::${stage} GTest::gtest_main)
   rovis_set_warnings(${stage}_test)

@@ -41,6 +41,15 @@ class PathMap {
   std::vector<double> mean_;
 };
 
+// Whether a word's first phoneme is loud enough for the silence before it to end exactly where
+// it starts: a vowel or a sonorant (a weak fricative's start may stay under the threshold).
+bool loud_onset(const Utterance& u, const Word& w) {
+  if (w.phonemes_begin == w.phonemes_end) return false;
+  const Phoneme& p = u.phonemes[w.phonemes_begin];
+  if (p.phoneme_class != PhonemeClass::Consonant) return true;
+  return p.ipa == "m" || p.ipa == "n" || p.ipa == "l" || p.ipa == "r";
+}
+
 // Moves `t` from the word's interval [from0, from1] to [to0, to1], in proportion.
 Seconds rescaled(Seconds t, Seconds from0, Seconds from1, Seconds to0, Seconds to1) {
   if (from1 <= from0) return to0;
@@ -91,7 +100,9 @@ Alignment align_recording(const Utterance& u, const Sound& recording, const Alig
     }
     if (best == words || ((s1 - s0).count() < kLongPause && !tts_pause[best])) continue;
     end[best] = std::min(end[best], s0);
-    start[best + 1] = std::max(start[best + 1], s1);
+    // A word that starts loud (a vowel, m n l r) starts where the silence ends: the warp may
+    // have given its first frames to a like sound before the pause (era | acoperit).
+    start[best + 1] = loud_onset(u, u.words[best + 1]) ? s1 : std::max(start[best + 1], s1);
   }
   start.front() = std::max(start.front(), std::min(speech_start, start.front() + Seconds{0.3}));
   end.back() = std::min(end.back(), std::max(speech_end, end.back() - Seconds{0.3}));

@@ -42,7 +42,11 @@ std::mutex& espeak_lock() {
   return lock;
 }
 
-int espeak_rate() {
+// Started once: espeak_Terminate waits forever in synchronous mode (espeak-ng 1.51). The
+// library keeps state from one synthesis to the next, so the same text comes out a few samples
+// different each time (up to 10 ms); the alignment does not depend on such detail. Call with
+// espeak_lock() held. Returns the sample rate.
+int start_espeak() {
   static const int rate = [] {
     const int r = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, nullptr,
                                     espeakINITIALIZE_PHONEME_EVENTS | espeakINITIALIZE_PHONEME_IPA | espeakINITIALIZE_DONT_EXIT);
@@ -177,8 +181,12 @@ void time_word(const std::vector<std::string>& rovis, const std::vector<const Sp
     while (end < n && !times[end].known) ++end;
     double from = i > 0 ? times[i - 1].end : word_start, to = end < n ? times[end].start : word_end;
     if (to - from < 0.03 * static_cast<double>(end - i)) {
-      if (i > 0) from = times[i - 1].end = std::max(times[i - 1].start, from - 0.5 * (times[i - 1].end - times[i - 1].start));
-      if (end < n) to = times[end].start = std::min(times[end].end, to + 0.5 * (times[end].end - times[end].start));
+      // Take half the time of the neighbour the missing phonemes resemble more (copii: RoVis's
+      // "i j" for espeak's one "iɪ" splits the iɪ), of both when they resemble them alike.
+      auto likeness = [&](std::size_t k) { return k < n ? (rovis[k] == rovis[i] ? 2 : is_vowel_base(rovis[k]) == is_vowel_base(rovis[i]) ? 1 : 0) : -1; };
+      const int before = i > 0 ? likeness(i - 1) : -1, after = likeness(end);
+      if (i > 0 && before >= after) from = times[i - 1].end = std::max(times[i - 1].start, from - 0.5 * (times[i - 1].end - times[i - 1].start));
+      if (end < n && after >= before) to = times[end].start = std::min(times[end].end, to + 0.5 * (times[end].end - times[end].start));
     }
     spread(times, i, end, from, to);
     i = end;
@@ -247,7 +255,7 @@ Synthesis synthesize(const Utterance& u, const VoiceSettings& voice) {
   int rate = 0;
   {
     const std::lock_guard<std::mutex> hold(espeak_lock());
-    rate = espeak_rate();
+    rate = start_espeak();
     if (espeak_SetVoiceByName(voice.voice.c_str()) != EE_OK) throw Error("espeak-ng has no voice '" + voice.voice + "' (try ro, ro+m3, ro+f2)");
     espeak_SetParameter(espeakRATE, voice.words_per_minute, 0);
     if (espeak_Synth(text.c_str(), text.size() + 1, 0, POS_CHARACTER, 0, espeakCHARS_UTF8, nullptr, &collected) != EE_OK ||

@@ -99,6 +99,7 @@ Tracks animate(const Utterance& u, const PhonemeTimes& times, const AnimationSet
   std::vector<Segment> segments = engine_segments(u, settings);
   TimeWarp warp;
   std::vector<Occurrence> rests;
+  std::vector<std::size_t> rest_edges;  // the segment before each rest
   for (std::size_t i = 0; i < segments.size(); ++i) {
     const Segment& s = segments[i];
     const std::uint32_t p = s.phoneme;
@@ -112,11 +113,23 @@ Tracks animate(const Utterance& u, const PhonemeTimes& times, const AnimationSet
     warp.anchor(s.lips.t3, times.end[p]);
     const Seconds ease{std::min(0.1, gap.count() / 4)};
     rests.push_back({times.end[p], times.end[p] + ease, times.start[segments[i + 1].phoneme] - ease, times.start[segments[i + 1].phoneme], 1.0, 1.0, 1.0});
+    rest_edges.push_back(i);
   }
+  // Before warping: how long each release and each rise took.
+  std::vector<Seconds> release(segments.size()), rise(segments.size());
+  for (std::size_t i = 0; i < segments.size(); ++i) release[i] = segments[i].lips.t4 - segments[i].lips.t3, rise[i] = segments[i].lips.t2 - segments[i].lips.t1;
   for (Segment& s : segments) {
     warp.apply(s.lips);
     warp.apply(s.tongue_knots);
     if (s.palatal) warp.apply(s.palatal_knots);
+  }
+  // Round a rest, the word before it lets go and the word after it comes in at their usual pace,
+  // not stretched over the silence (the release and the next rise meet in engine time, so the
+  // warp alone cannot keep them apart).
+  for (std::size_t i : rest_edges) {
+    for (Occurrence* o : {&segments[i].lips, &segments[i].tongue_knots}) o->t4 = std::min(o->t4, o->t3 + release[i]);
+    if (segments[i].palatal) segments[i].palatal_knots.t4 = std::min(segments[i].palatal_knots.t4, segments[i].palatal_knots.t3 + release[i]);
+    for (Occurrence* o : {&segments[i + 1].lips, &segments[i + 1].tongue_knots}) o->t1 = std::max(o->t1, o->t2 - rise[i + 1]);
   }
   return Tracks::from_segments(u, segments, settings, &times, rests);
 }

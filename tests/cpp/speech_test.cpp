@@ -1,0 +1,228 @@
+// The speech stage: synthesis with espeak-ng, phoneme matching, alignment to a recording, the
+// engine timed to a sound, and bad audio.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "rovis/core/error.hpp"
+#include "rovis/speech/align.hpp"
+#include "rovis/speech/sound.hpp"
+#include "rovis/speech/synthesis.hpp"
+#include "rovis/tracks/animation.hpp"
+
+namespace rovis {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / "rovis_speech_test";
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+// A 16-bit mono WAV written by hand, so that a test can make files libsndfile refuses to write
+// (a 4 kHz rate) or that hold nothing.
+void write_pcm16(const fs::path& path, int rate, const std::vector<float>& samples) {
+  std::ofstream out(path, std::ios::binary);
+  auto u32 = [&](std::uint32_t v) { out.write(reinterpret_cast<const char*>(&v), 4); };
+  auto u16 = [&](std::uint16_t v) { out.write(reinterpret_cast<const char*>(&v), 2); };
+  const auto bytes = static_cast<std::uint32_t>(samples.size() * 2);
+  out.write("RIFF", 4), u32(36 + bytes), out.write("WAVEfmt ", 8), u32(16), u16(1), u16(1);
+  u32(static_cast<std::uint32_t>(rate)), u32(static_cast<std::uint32_t>(rate) * 2), u16(2), u16(16);
+  out.write("data", 4), u32(bytes);
+  for (float s : samples) u16(static_cast<std::uint16_t>(static_cast<std::int16_t>(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767.0f))));
+}
+
+std::vector<double> boundary_errors(const SpeechTimes& truth, const SpeechTimes& guess) {
+  std::vector<double> e;
+  for (std::size_t w = 0; w < truth.word_start.size(); ++w) {
+    e.push_back(std::abs((truth.word_start[w] - guess.word_start[w]).count()));
+    e.push_back(std::abs((truth.word_end[w] - guess.word_end[w]).count()));
+  }
+  std::sort(e.begin(), e.end());
+  return e;
+}
+
+double percentile(const std::vector<double>& sorted, double q) { return sorted[static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1))]; }
+
+TEST(Synthesis, SaysEveryWordInOrderWithItsPhonemes) {
+  const Utterance u = phonemize("Bună ziua, copii. Astăzi învățăm lupii și ochii.");
+  const Synthesis s = synthesize(u);
+  EXPECT_EQ(s.sound.rate, 22050);
+  EXPECT_GT(s.sound.seconds(), 2.0);
+  ASSERT_EQ(s.times.word_start.size(), u.words.size());
+  for (std::size_t w = 0; w < u.words.size(); ++w) {
+    EXPECT_LT(s.times.word_start[w], s.times.word_end[w]) << "word " << w;
+    if (w > 0) {
+      EXPECT_LE(s.times.word_end[w - 1], s.times.word_start[w]) << "words in order";
+    }
+    for (std::uint32_t p = u.words[w].phonemes_begin; p < u.words[w].phonemes_end; ++p) {
+      EXPECT_GE(s.times.phonemes.start[p], s.times.word_start[w]);
+      EXPECT_LE(s.times.phonemes.end[p], s.times.word_end[w]);
+      EXPECT_GT(s.times.phonemes.end[p], s.times.phonemes.start[p]) << "every phoneme lasts: " << u.phonemes[p].ipa;
+    }
+  }
+  // The comma and the full stop are pauses in the sound: silence between those words.
+  EXPECT_GT((s.times.word_start[2] - s.times.word_end[1]).count(), 0.05) << "ziua, copii";
+  EXPECT_GT((s.times.word_start[3] - s.times.word_end[2]).count(), 0.1) << "copii. Astăzi";
+  EXPECT_THROW(synthesize(u, {"xx-no-such-voice", 175}), Error);
+  EXPECT_THROW(synthesize(u, {"ro", 20}), Error);
+}
+
+// espeak-ng and RoVis transcribe differently; each row is a rule the matching must survive.
+struct MatchCase {
+  const char* rule;
+  const char* word;
+  std::vector<const char*> espeak;  // espeak-ng's IPA for the word, 100 ms each
+  std::vector<double> starts;       // the expected start (ms) of each of RoVis's phonemes
+};
+
+TEST(PhonemeMatching, TimesRovisPhonemesFromEspeaksDespiteTheirDifferences) {
+  const std::vector<MatchCase> cases = {
+      {"same phonemes: one to one", "mama", {"m", "a", "m", "a"}, {0, 100, 200, 300}},
+      {"diphthong: RoVis's non-syllabic e̯ is espeak's plain e (seară)", "seară", {"s", "e", "a", "r", "ə"}, {0, 100, 200, 300, 400}},
+      {"u as a glide: espeak's w is RoVis's w (ziua)", "ziua", {"z", "i", "w", "a"}, {0, 100, 200, 300}},
+      {"final -i: espeak adds a bare ʲ after pʲ; RoVis has pʲ alone (lupi)", "lupi", {"l", "u", "pʲ", "ʲ"}, {0, 100, 200}},
+      {"long ii: espeak's one iɪ is RoVis's i and j, which share it (copii)", "copii", {"k", "o", "p", "iɪ"}, {0, 100, 200, 300, 350}},
+      {"palatal k: espeak's c or k before i (ochii)", "ochii", {"o", "k", "iɪ"}, {0, 100, 200, 250}},
+  };
+  for (const MatchCase& c : cases) {
+    const Utterance u = phonemize(c.word);
+    std::vector<SpokenPhoneme> spoken;
+    for (std::size_t i = 0; i < c.espeak.size(); ++i)
+      spoken.push_back({c.espeak[i], Seconds{0.1 * static_cast<double>(i)}, Seconds{0.1 * static_cast<double>(i + 1)}, 0});
+    const SpeechTimes t = match_phonemes(u, spoken, Seconds{0.1 * static_cast<double>(c.espeak.size())});
+    ASSERT_EQ(u.words.size(), 1u) << c.rule;
+    ASSERT_EQ(u.words[0].phonemes_end - u.words[0].phonemes_begin, c.starts.size()) << c.rule << ": RoVis's phonemes changed";
+    for (std::size_t i = 0; i < c.starts.size(); ++i)
+      EXPECT_NEAR(t.phonemes.start[u.words[0].phonemes_begin + i].count() * 1000, c.starts[i], 1.0)
+          << c.rule << ", phoneme " << i << " (" << u.phonemes[u.words[0].phonemes_begin + i].ipa << ")";
+    EXPECT_NEAR(t.word_end[0].count(), 0.1 * static_cast<double>(c.espeak.size()), 1e-9) << c.rule << ": the word ends with espeak's";
+  }
+}
+
+// The recording is espeak-ng again, in another voice at another speed: its own events are the
+// truth. The goal of the issue (median <= 20 ms, 90th percentile <= 60 ms) on two renderings;
+// benchmarks/align_accuracy.py measures the whole set with noise and reverb.
+TEST(Alignment, FollowsAnotherVoiceAtAnotherSpeedWithinTheGoal) {
+  const Utterance u = phonemize("Seara, bunica ne citea povești despre zmei și împărați. Ploaia de toamnă udă frunzele galbene din parc.");
+  for (const VoiceSettings& voice : {VoiceSettings{"ro+f2", 130}, VoiceSettings{"ro+m3", 200}}) {
+    const Synthesis recording = synthesize(u, voice);
+    const Alignment a = align_recording(u, recording.sound);
+    const std::vector<double> errors = boundary_errors(recording.times, a.times);
+    EXPECT_LE(percentile(errors, 0.5), 0.020) << voice.voice << " at " << voice.words_per_minute;
+    EXPECT_LE(percentile(errors, 0.9), 0.060) << voice.voice << " at " << voice.words_per_minute;
+    EXPECT_TRUE(a.diagnostics.empty()) << a.diagnostics.front().message;
+    for (double c : a.word_confidence) EXPECT_GT(c, 0.3) << "the right text for the sound";
+    // Phonemes stay inside their words and in order.
+    for (std::size_t p = 1; p < u.phonemes.size(); ++p) EXPECT_GE(a.times.phonemes.start[p], a.times.phonemes.start[p - 1]);
+  }
+}
+
+TEST(Alignment, ALongerSilenceInTheRecordingBecomesAPause) {
+  const Utterance u = phonemize("Muntele era acoperit de zăpadă");
+  Synthesis recording = synthesize(u, {"ro+m1", 160});
+  // Half a second of silence inserted after "era".
+  const auto cut = static_cast<std::size_t>(recording.times.word_end[1].count() * recording.sound.rate);
+  recording.sound.samples.insert(recording.sound.samples.begin() + static_cast<std::ptrdiff_t>(cut), static_cast<std::size_t>(recording.sound.rate / 2), 0.0f);
+  const Alignment a = align_recording(u, recording.sound);
+  EXPECT_NEAR(a.times.word_end[1].count(), recording.times.word_end[1].count(), 0.03) << "era ends where its sound does";
+  EXPECT_NEAR(a.times.word_start[2].count(), recording.times.word_start[2].count() + 0.5, 0.03) << "acoperit starts after the silence";
+}
+
+TEST(Alignment, ATextThatDoesNotFitTheSoundIsFlaggedNotCrashed) {
+  const Utterance shorter = phonemize("Bună ziua");
+  const Synthesis recording = synthesize(phonemize("Bună ziua, copii. Astăzi învățăm lupii și ochii. Seara, bunica ne citea povești despre zmei și împărați."));
+  const Alignment a = align_recording(shorter, recording.sound);
+  ASSERT_FALSE(a.diagnostics.empty());
+  EXPECT_NE(a.diagnostics.front().message.find("missing words"), std::string::npos) << a.diagnostics.front().message;
+  for (double c : a.word_confidence) EXPECT_LT(c, 0.6);
+
+  const Utterance longer = phonemize("Bună ziua, copii. Astăzi învățăm lupii și ochii. Seara, bunica ne citea povești despre zmei și împărați.");
+  const Alignment b = align_recording(longer, synthesize(shorter).sound);
+  ASSERT_FALSE(b.diagnostics.empty());
+  EXPECT_NE(b.diagnostics.front().message.find("longer"), std::string::npos) << b.diagnostics.front().message;
+}
+
+TEST(Alignment, BadAudioGetsAClearError) {
+  const Utterance u = phonemize("Bună ziua");
+  auto message_of = [](auto&& call) {
+    try {
+      call();
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message_of([] { read_sound(scratch("missing.wav")); }).find("cannot read the audio file"), std::string::npos);
+  std::ofstream(scratch("text.wav")) << "not a sound";
+  EXPECT_NE(message_of([] { read_sound(scratch("text.wav")); }).find("text.wav"), std::string::npos);
+  write_pcm16(scratch("slow.wav"), 4000, std::vector<float>(4000, 0.1f));
+  EXPECT_NE(message_of([] { read_sound(scratch("slow.wav")); }).find("4000 Hz"), std::string::npos);
+  write_pcm16(scratch("empty.wav"), 16000, {});
+  EXPECT_NE(message_of([] { read_sound(scratch("empty.wav")); }).find("no audio samples"), std::string::npos);
+  write_pcm16(scratch("silence.wav"), 16000, std::vector<float>(32000, 0.0f));
+  const Sound silence = read_sound(scratch("silence.wav"));
+  EXPECT_NE(message_of([&] { align_recording(u, silence); }).find("no speech"), std::string::npos);
+  EXPECT_NE(message_of([&] { align_recording(phonemize("."), silence); }).find("no words"), std::string::npos);
+}
+
+TEST(Sound, ReadsResamplesAndWritesWav) {
+  Sound tone{44100, {}};
+  for (int i = 0; i < 44100; ++i) tone.samples.push_back(0.5f * static_cast<float>(std::sin(2 * 3.14159265 * 440 * i / 44100.0)));
+  write_wav(scratch("tone.wav"), tone);
+  const Sound read = read_sound(scratch("tone.wav"));
+  EXPECT_EQ(read.rate, 44100);
+  ASSERT_EQ(read.samples.size(), tone.samples.size());
+  EXPECT_NEAR(read.samples[100], tone.samples[100], 1e-4);
+  const Sound down = resampled(read, kAnalysisRate);
+  EXPECT_NEAR(static_cast<double>(down.samples.size()), 16000.0, 2.0);
+  double peak = 0.0;
+  for (std::size_t i = 1000; i < 15000; ++i) peak = std::max(peak, static_cast<double>(std::abs(down.samples[i])));
+  EXPECT_NEAR(peak, 0.5, 0.01) << "a 440 Hz tone keeps its level";
+  EXPECT_FALSE(fs::exists(scratch("tone.wav.partial")));
+}
+
+// The engine timed to a sound: every phoneme's hold starts at its given time, and a silence the
+// text has no pause for closes the mouth.
+TEST(TimedEngine, HoldsStartAtTheGivenTimesAndASilenceRests) {
+  const Utterance u = phonemize("mama bate");
+  const std::size_t n = u.phonemes.size();
+  PhonemeTimes times;
+  double at = 0.3;
+  for (std::size_t p = 0; p < n; ++p) {
+    if (p == u.words[1].phonemes_begin) at += 0.6;  // a 0.6 s silence between the words
+    times.start.emplace_back(at);
+    at += 0.12;
+    times.end.emplace_back(at);
+  }
+  const Tracks t = animate(u, times);
+  ASSERT_EQ(t.phonemes.size(), n);
+  for (std::size_t p = 0; p < n; ++p) EXPECT_DOUBLE_EQ(t.phonemes[p].start.count(), times.start[p].count());
+  EXPECT_DOUBLE_EQ(t.words[1].start.count(), times.start[u.words[1].phonemes_begin].count());
+  std::size_t sil = 0, m = 0;
+  for (std::size_t c = 0; c < t.channels.size(); ++c) {
+    if (t.channels[c].name == "viseme.sil") sil = c;
+    if (t.channels[c].name == "viseme.p_b_m") m = c;
+  }
+  const Seconds middle = (times.end[u.words[0].phonemes_end - 1] + times.start[u.words[1].phonemes_begin]) / 2.0;
+  EXPECT_GT(t.weights_at(middle)[sil], 0.8) << "the mouth rests in the silence";
+  EXPECT_LT(animate(u).weights_at(middle)[sil], 0.5) << "without the times it would not";
+  // The m of "mama" closes the lips during its own time.
+  EXPECT_GT(t.weights_at(times.start[0] + Seconds{0.03})[m], 0.8);
+  PhonemeTimes backwards = times;
+  std::swap(backwards.start[1], backwards.start[2]);
+  EXPECT_THROW(animate(u, backwards), Error);
+  EXPECT_THROW(animate(u, PhonemeTimes{}), Error);
+}
+
+}  // namespace
+}  // namespace rovis
