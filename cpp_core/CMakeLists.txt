@@ -45,8 +45,8 @@ endif()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ROVIS_AUDIO REQUIRED IMPORTED_TARGET espeak-ng sndfile samplerate fftw3f)
 rovis_stage_library(speech SOURCES src/speech/sound.cpp src/speech/synthesis.cpp src/speech/features.cpp
-  src/speech/dtw.cpp src/speech/align.cpp
-  LINKS rovis::tracks PRIVATE_LINKS PkgConfig::ROVIS_AUDIO)
+  src/speech/dtw.cpp src/speech/align.cpp src/speech/labels.cpp
+  LINKS rovis::tracks PRIVATE_LINKS PkgConfig::ROVIS_AUDIO nlohmann_json::nlohmann_json)
 rovis_stage_library(io SOURCES src/io/json_export.cpp src/io/moho_export.cpp src/io/timing_export.cpp
   LINKS rovis::tracks rovis::phonology rovis::speech PRIVATE_LINKS nlohmann_json::nlohmann_json)
 

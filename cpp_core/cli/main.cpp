@@ -12,6 +12,7 @@
 #include "rovis/io/json_export.hpp"
 #include "rovis/io/moho_export.hpp"
 #include "rovis/phonology/phonemize.hpp"
+#include "rovis/speech/labels.hpp"
 
 namespace {
 constexpr std::string_view kUsage =
@@ -26,10 +27,12 @@ constexpr std::string_view kUsage =
     "                       (--json: one JSON object per line with classes, spans, events)\n"
     "  tracks [--fps N] [--rate R | --syllables-per-second S] [--model paper|cohen-massaro]\n"
     "         [--format json|csv|moho]\n"
-    "         [--sample | --keys [--tolerance T]] [TEXT]\n"
+    "         [--sample | --keys [--tolerance T]] [--timing LABELS] [TEXT]\n"
     "                       the tracks of TEXT (or stdin): samples at N fps (default 24), or\n"
     "                       Bezier keys within T (default 0.01); moho: Papagayo's MohoSwitch1\n"
-    "                       mouths, one per frame change; schemas in docs/tracks.md\n"
+    "                       mouths, one per frame change; schemas in docs/tracks.md;\n"
+    "                       --timing: word times from Audacity labels (.txt), a Praat\n"
+    "                       TextGrid, subtitles (.srt, .vtt) or rovis align's JSON\n"
     "  speak TEXT [--voice V] [--wpm N] [--wav F] [--json F] [--textgrid F] [--labels F]\n"
     "        [--tracks F [--fps N]]\n"
     "                       say TEXT with espeak-ng (voice ro, ro+m3, ro+f2...): the WAV, its\n"
@@ -87,7 +90,7 @@ int tracks_command(int argc, char** argv) {
   std::string model = "paper";
   double syllables_per_second = 0.0;
   bool keys = false;
-  std::string format = "json", text;
+  std::string format = "json", text, timing;
   bool have_text = false;
   for (int i = 2; i < argc; ++i) {
     const std::string_view arg = argv[i];
@@ -102,6 +105,7 @@ int tracks_command(int argc, char** argv) {
     else if (arg == "--keys") keys = true;
     else if (arg == "--tolerance") tolerance = std::stod(value("--tolerance"));
     else if (arg == "--model") model = value("--model");
+    else if (arg == "--timing") timing = value("--timing");
     else if (arg == "--syllables-per-second") syllables_per_second = std::stod(value("--syllables-per-second"));
     else if (arg.starts_with("--")) throw std::invalid_argument("unknown option " + std::string(arg));
     else {
@@ -121,7 +125,14 @@ int tracks_command(int argc, char** argv) {
   settings.rate = rate;
   settings.model = rovis::parse_model(model);
   settings.syllables_per_second = syllables_per_second;
-  const rovis::Tracks t = rovis::animate(u, settings);
+  rovis::Tracks t;
+  if (timing.empty()) {
+    t = rovis::animate(u, settings);
+  } else {  // word or phrase times from a label file: the engine stretches to fit them
+    const rovis::Alignment a = rovis::timing_from_labels(u, rovis::read_labels(timing));
+    for (const rovis::Diagnostic& d : a.diagnostics) std::fprintf(stderr, "rovis: warning: %s\n", d.message.c_str());
+    t = rovis::animate(u, a.times.phonemes, settings);
+  }
   std::string out;
   if (keys) {
     if (!(fps > 0.0)) throw rovis::Error("fps must be positive");

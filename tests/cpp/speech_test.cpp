@@ -13,6 +13,7 @@
 
 #include "rovis/core/error.hpp"
 #include "rovis/speech/align.hpp"
+#include "rovis/speech/labels.hpp"
 #include "rovis/speech/sound.hpp"
 #include "rovis/speech/synthesis.hpp"
 #include "rovis/tracks/animation.hpp"
@@ -222,6 +223,78 @@ TEST(TimedEngine, HoldsStartAtTheGivenTimesAndASilenceRests) {
   std::swap(backwards.start[1], backwards.start[2]);
   EXPECT_THROW(animate(u, backwards), Error);
   EXPECT_THROW(animate(u, PhonemeTimes{}), Error);
+}
+
+// Label files from other tools, each format as those tools write it.
+TEST(Labels, ReadsAudacityTextGridSubtitlesAndAlignments) {
+  const auto audacity = read_audacity_labels("0.100000\t0.400000\tbună\n\\\t100.0\t5000.0\n0.5\t0.5\tziua\n\n", "voice.txt");
+  ASSERT_EQ(audacity.size(), 2u) << "the frequency line of a spectral label is skipped";
+  EXPECT_DOUBLE_EQ(audacity[0].end.count(), 0.4);
+  EXPECT_LT(audacity[1].end, audacity[1].start) << "a point label runs to the next one";
+  EXPECT_EQ(audacity[1].text, "ziua");
+
+  // The Montreal Forced Aligner's long format: a words tier (empty intervals between words) and a phones tier.
+  const std::string long_grid =
+      "File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n\nxmin = 0\nxmax = 1.2\ntiers? <exists>\nsize = 2\nitem []:\n"
+      "    item [1]:\n        class = \"IntervalTier\"\n        name = \"words\"\n        xmin = 0\n        xmax = 1.2\n"
+      "        intervals: size = 3\n        intervals [1]:\n            xmin = 0\n            xmax = 0.2\n            text = \"\"\n"
+      "        intervals [2]:\n            xmin = 0.2\n            xmax = 0.6\n            text = \"bună\"\n"
+      "        intervals [3]:\n            xmin = 0.6\n            xmax = 1.2\n            text = \"ziua\"\n"
+      "    item [2]:\n        class = \"IntervalTier\"\n        name = \"phones\"\n        xmin = 0\n        xmax = 1.2\n"
+      "        intervals: size = 1\n        intervals [1]:\n            xmin = 0\n            xmax = 1.2\n            text = \"b\"\n";
+  const auto grid = read_textgrid_words(long_grid, "voice.TextGrid");
+  ASSERT_EQ(grid.size(), 3u);
+  EXPECT_EQ(grid[1].text, "bună");
+  EXPECT_DOUBLE_EQ(grid[2].start.count(), 0.6);
+  // Praat's short format holds the same values without names.
+  const std::string short_grid = "File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n\n0\n1.2\n<exists>\n1\n\"IntervalTier\"\n\"words\"\n0\n1.2\n2\n0.2\n0.6\n\"bună\"\n0.6\n1.2\n\"zi\"\"ua\"\n";
+  const auto short_labels = read_textgrid_words(short_grid, "short.TextGrid");
+  ASSERT_EQ(short_labels.size(), 2u);
+  EXPECT_EQ(short_labels[1].text, "zi\"ua") << "a doubled quote is one quote";
+  EXPECT_THROW(read_textgrid_words("File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n0\n", "cut.TextGrid"), DataError);
+
+  const auto srt = read_subtitles("1\n00:00:01,000 --> 00:00:02,500\n<i>Bună ziua,</i>\ncopii!\n\n2\n00:00:03,000 --> 00:00:04,000\nLa revedere.\n", "film.srt");
+  ASSERT_EQ(srt.size(), 2u);
+  EXPECT_EQ(srt[0].text, "Bună ziua, copii!") << "lines joined, tags dropped";
+  EXPECT_DOUBLE_EQ(srt[0].end.count(), 2.5);
+  const auto vtt = read_subtitles("WEBVTT\n\nintro\n00:01.000 --> 00:02.000 align:start position:10%\n<v Ana>Bună</v>\n", "film.vtt");
+  ASSERT_EQ(vtt.size(), 1u);
+  EXPECT_EQ(vtt[0].text, "Bună");
+  EXPECT_DOUBLE_EQ(vtt[0].end.count(), 2.0) << "cue settings after the end time";
+
+  try {
+    read_audacity_labels("0.1\t0.4\tbună\nzero\t1\tziua\n", "voice.txt");
+    ADD_FAILURE() << "a bad time must throw";
+  } catch (const DataError& e) {
+    EXPECT_EQ(e.line(), 2u);
+    EXPECT_EQ(e.file(), "voice.txt");
+  }
+  EXPECT_THROW(read_labels(scratch("voice.xyz")), Error);
+}
+
+TEST(Labels, WordAndPhraseTimesFitTheUtterance) {
+  const Utterance u = phonemize("Am 3 mere și două pere.");  // "trei" is spoken for 3
+  // Word labels, one missing (și) and one extra (ăăă): each costs only itself.
+  const Alignment words = timing_from_labels(u, {{Seconds{0.1}, Seconds{0.3}, "am"}, {Seconds{0.3}, Seconds{0.6}, "trei"},
+                                                 {Seconds{0.6}, Seconds{1.0}, "mere"}, {Seconds{1.0}, Seconds{1.2}, "ăăă"},
+                                                 {Seconds{1.4}, Seconds{1.8}, "două"}, {Seconds{1.8}, Seconds{2.2}, "pere"}});
+  EXPECT_DOUBLE_EQ(words.times.word_start[1].count(), 0.3) << "trei";
+  EXPECT_DOUBLE_EQ(words.times.word_end[5].count(), 2.2) << "pere";
+  EXPECT_DOUBLE_EQ(words.word_confidence[3], 0.0) << "și was guessed";
+  EXPECT_GE(words.times.word_start[3].count(), 1.0);
+  EXPECT_LE(words.times.word_end[3].count(), 1.4);
+  ASSERT_EQ(words.diagnostics.size(), 1u);
+  EXPECT_NE(words.diagnostics[0].message.find("și"), std::string::npos);
+  // A subtitle: the phrase's words share its time in order, longer words taking more.
+  const Alignment phrase = timing_from_labels(u, {{Seconds{1.0}, Seconds{3.0}, "Am 3 mere și două pere."}});
+  EXPECT_DOUBLE_EQ(phrase.times.word_start[0].count(), 1.0);
+  EXPECT_NEAR(phrase.times.word_end[5].count(), 3.0, 1e-9);
+  for (std::size_t w = 1; w < u.words.size(); ++w) EXPECT_DOUBLE_EQ(phrase.times.word_start[w].count(), phrase.times.word_end[w - 1].count());
+  EXPECT_GT((phrase.times.word_end[2] - phrase.times.word_start[2]).count(), (phrase.times.word_end[3] - phrase.times.word_start[3]).count()) << "mere outlasts și";
+  // Phonemes share their word's time, and the engine follows.
+  const Tracks t = animate(u, phrase.times.phonemes);
+  EXPECT_DOUBLE_EQ(t.words.front().start.count(), 1.0);
+  EXPECT_NEAR(t.words.back().end.count(), 3.0, 1e-9);
 }
 
 }  // namespace

@@ -1,0 +1,336 @@
+// Timings from label files and markers (rovis/speech/labels.hpp).
+#include "rovis/speech/labels.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "rovis/core/error.hpp"
+#include "rovis/text/normalize.hpp"
+
+namespace rovis {
+namespace {
+
+std::vector<std::string_view> lines_of(std::string_view content) {
+  std::vector<std::string_view> lines;
+  while (!content.empty()) {
+    const std::size_t end = content.find('\n');
+    std::string_view line = content.substr(0, end);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    lines.push_back(line);
+    if (end == std::string_view::npos) break;
+    content.remove_prefix(end + 1);
+  }
+  return lines;
+}
+
+std::string_view trimmed(std::string_view s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
+  return s;
+}
+
+double number(std::string_view s, std::string_view name, std::size_t line) {
+  const std::string text(trimmed(s));
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v))
+    throw DataError(name, line, "'" + text + "' is not a time in seconds");
+  return v;
+}
+
+// "01:02:03,456", "02:03.456" or "03.456" in seconds (SRT and WebVTT).
+double clock_time(std::string_view s, std::string_view name, std::size_t line) {
+  std::string text(trimmed(s));
+  std::replace(text.begin(), text.end(), ',', '.');
+  double seconds = 0.0;
+  std::size_t from = 0;
+  for (;;) {
+    const std::size_t colon = text.find(':', from);
+    if (colon == std::string::npos) break;
+    seconds = seconds * 60.0 + number(std::string_view(text).substr(from, colon - from), name, line);
+    from = colon + 1;
+  }
+  return seconds * 60.0 + number(std::string_view(text).substr(from), name, line);
+}
+
+// Subtitle text without its markup (<i>, <v Speaker>, {\an8}).
+std::string without_tags(std::string_view s) {
+  std::string out;
+  char closing = 0;
+  for (char c : s) {
+    if (closing != 0) {
+      if (c == closing) closing = 0;
+      continue;
+    }
+    if (c == '<') closing = '>';
+    else if (c == '{') closing = '}';
+    else out += c;
+  }
+  return out;
+}
+
+bool is_silence_label(std::string_view text) {
+  const std::string_view t = trimmed(text);
+  return t.empty() || t == "sil" || t == "sp" || t == "spn" || t == "<eps>" || t == "#" || t == "_";
+}
+
+}  // namespace
+
+std::vector<Label> read_audacity_labels(std::string_view content, std::string_view name) {
+  std::vector<Label> labels;
+  const auto lines = lines_of(content);
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::string_view line = lines[i];
+    if (trimmed(line).empty() || line.front() == '\\') continue;  // a spectral label's frequency line
+    const std::size_t tab1 = line.find('\t'), tab2 = tab1 == std::string_view::npos ? tab1 : line.find('\t', tab1 + 1);
+    if (tab1 == std::string_view::npos) throw DataError(name, i + 1, "an Audacity label line is start<TAB>end<TAB>text");
+    const double start = number(line.substr(0, tab1), name, i + 1);
+    const double end = number(line.substr(tab1 + 1, tab2 == std::string_view::npos ? std::string_view::npos : tab2 - tab1 - 1), name, i + 1);
+    const std::string text(tab2 == std::string_view::npos ? std::string_view() : trimmed(line.substr(tab2 + 1)));
+    labels.push_back({Seconds{start}, Seconds{end > start ? end : -1.0}, text});
+  }
+  return labels;
+}
+
+std::vector<Label> read_textgrid_words(std::string_view content, std::string_view name) {
+  // Long and short TextGrids hold the same values in the same order; the long one adds names
+  // ("xmin =") and indices ("[3]:"). Read the values only: numbers, strings and flags.
+  struct Value {
+    std::string text;
+    bool is_string;
+    std::size_t line;
+  };
+  std::vector<Value> values;
+  std::size_t line = 1;
+  for (std::size_t i = 0; i < content.size();) {
+    const char c = content[i];
+    if (c == '\n') { ++line, ++i; continue; }
+    if (c == '"') {
+      std::string s;
+      const std::size_t at = line;
+      for (++i; i < content.size(); ++i) {
+        if (content[i] == '"') {
+          if (i + 1 < content.size() && content[i + 1] == '"') { s += '"', ++i; continue; }
+          break;
+        }
+        if (content[i] == '\n') ++line;
+        s += content[i];
+      }
+      if (i >= content.size()) throw DataError(name, at, "a string is not closed");
+      ++i;
+      values.push_back({s, true, at});
+    } else if (c == '[') {
+      while (i < content.size() && content[i] != ']') ++i;  // an index: [3]
+      ++i;
+    } else if (c == '<') {
+      const std::size_t end = content.find('>', i);
+      values.push_back({std::string(content.substr(i, end - i + 1)), false, line});
+      i = end == std::string_view::npos ? content.size() : end + 1;
+    } else if (std::isdigit(static_cast<unsigned char>(c)) || c == '-' || c == '.') {
+      std::size_t end = i;
+      while (end < content.size() && (std::isdigit(static_cast<unsigned char>(content[end])) || std::strchr("-+.eE", content[end]) != nullptr)) ++end;
+      values.push_back({std::string(content.substr(i, end - i)), false, line});
+      i = end;
+    } else {
+      ++i;  // names, '=', ':' and spaces
+    }
+  }
+  std::size_t at = 0;
+  auto next = [&](bool string) -> const Value& {
+    if (at >= values.size()) throw DataError(name, line, "the TextGrid ends early");
+    const Value& v = values[at++];
+    if (v.is_string != string) throw DataError(name, v.line, string ? "expected a string, found " + v.text : "expected a number, found \"" + v.text + "\"");
+    return v;
+  };
+  auto seconds = [&]() { const Value& v = next(false); return number(v.text, name, v.line); };
+  if (next(true).text != "ooTextFile" || next(true).text != "TextGrid") throw DataError(name, 1, "not a Praat TextGrid (File type = \"ooTextFile\", Object class = \"TextGrid\")");
+  seconds(), seconds();
+  if (at < values.size() && values[at].text == "<exists>") ++at;
+  const auto tiers = static_cast<std::size_t>(seconds());
+  std::vector<Label> first_tier, words;
+  bool found_words = false;
+  for (std::size_t t = 0; t < tiers; ++t) {
+    const std::string kind = next(true).text, tier_name = next(true).text;
+    seconds(), seconds();
+    const auto count = static_cast<std::size_t>(seconds());
+    std::vector<Label> labels;
+    for (std::size_t k = 0; k < count; ++k) {
+      if (kind == "IntervalTier") {
+        const double start = seconds(), end = seconds();
+        labels.push_back({Seconds{start}, Seconds{end}, next(true).text});
+      } else {
+        const double time = seconds();
+        labels.push_back({Seconds{time}, Seconds{-1.0}, next(true).text});
+      }
+    }
+    if (kind == "IntervalTier" && t == 0) first_tier = labels;
+    if (!found_words && (tier_name == "words" || tier_name == "word" || tier_name == "cuvinte")) words = labels, found_words = true;
+  }
+  return found_words ? words : first_tier;
+}
+
+std::vector<Label> read_subtitles(std::string_view content, std::string_view name) {
+  std::vector<Label> labels;
+  const auto lines = lines_of(content);
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::size_t arrow = lines[i].find("-->");
+    if (arrow == std::string_view::npos) continue;
+    std::string_view after = trimmed(lines[i].substr(arrow + 3));
+    after = after.substr(0, after.find(' '));  // WebVTT cue settings follow the end time
+    Label l{Seconds{clock_time(lines[i].substr(0, arrow), name, i + 1)}, Seconds{clock_time(after, name, i + 1)}, ""};
+    for (++i; i < lines.size() && !trimmed(lines[i]).empty(); ++i) {
+      if (!l.text.empty()) l.text += ' ';
+      l.text += without_tags(trimmed(lines[i]));
+    }
+    labels.push_back(std::move(l));
+  }
+  if (labels.empty()) throw DataError(name, 1, "no subtitle cues (lines with \"start --> end\")");
+  return labels;
+}
+
+std::vector<Label> read_alignment_json(std::string_view content, std::string_view name) {
+  const nlohmann::json j = nlohmann::json::parse(content, nullptr, false);
+  if (j.is_discarded() || j.value("format", "") != "rovis.alignment" || !j.contains("words")) throw DataError(name, 1, "not a rovis.alignment JSON file");
+  std::vector<Label> labels;
+  for (const auto& w : j["words"]) labels.push_back({Seconds{w.value("start", 0.0)}, Seconds{w.value("end", -1.0)}, w.value("text", "")});
+  return labels;
+}
+
+std::vector<Label> read_labels(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("cannot read " + path.string());
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  const std::string content = buffer.str(), name = path.filename().string();
+  std::string extension = path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension == ".txt" || extension == ".labels") return read_audacity_labels(content, name);
+  if (extension == ".textgrid") return read_textgrid_words(content, name);
+  if (extension == ".srt" || extension == ".vtt") return read_subtitles(content, name);
+  if (extension == ".json") return read_alignment_json(content, name);
+  throw Error("unknown label format " + path.string() + ": use Audacity labels (.txt), a Praat TextGrid, subtitles (.srt, .vtt) or RoVis's alignment (.json)");
+}
+
+Alignment timing_from_labels(const Utterance& u, const std::vector<Label>& given) {
+  // Labels in time order; an open end runs to the next label's start.
+  std::vector<Label> labels;
+  for (const Label& l : given)
+    if (!is_silence_label(l.text)) labels.push_back(l);
+  std::stable_sort(labels.begin(), labels.end(), [](const Label& a, const Label& b) { return a.start < b.start; });
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    if (labels[i].end < labels[i].start) labels[i].end = i + 1 < labels.size() ? labels[i + 1].start : labels[i].start + Seconds{0.5};
+  // The labels' words as the front end says them (numbers spelled out, lower case).
+  std::vector<std::string> label_words;
+  std::vector<std::size_t> label_of;
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    try {
+      const Utterance said = phonemize(labels[i].text);
+      for (const Word& w : said.words) label_words.push_back(to_utf8(said.script.word(said.script.tokens[w.token]))), label_of.push_back(i);
+    } catch (const InputError&) {
+      label_words.push_back(labels[i].text), label_of.push_back(i);  // compared as it is
+    }
+  }
+  const std::size_t n = u.words.size(), m = label_words.size();
+  std::vector<std::string> words(n);
+  for (std::size_t w = 0; w < n; ++w) words[w] = to_utf8(u.script.word(u.script.tokens[u.words[w].token]));
+  // Edit distance between the two word lists: a word matches a word of the same text, stands for
+  // a like one (the same first two letters: a typo, another ending), or one side lacks it. An
+  // unlike word never stands for another (a filler "ăăă" for "și").
+  auto replace = [&](std::size_t i, std::size_t j) -> std::uint32_t {
+    if (words[i] == label_words[j]) return 0;
+    return words[i].size() >= 2 && label_words[j].starts_with(std::string_view(words[i]).substr(0, 2)) ? 1 : 3;
+  };
+  std::vector<std::uint32_t> cost((n + 1) * (m + 1));
+  auto at = [m](std::size_t i, std::size_t j) { return i * (m + 1) + j; };
+  for (std::size_t i = 0; i <= n; ++i)
+    for (std::size_t j = 0; j <= m; ++j) {
+      if (i == 0 || j == 0) { cost[at(i, j)] = static_cast<std::uint32_t>(i + j); continue; }
+      cost[at(i, j)] = std::min({cost[at(i - 1, j - 1)] + replace(i - 1, j - 1), cost[at(i - 1, j)] + 1, cost[at(i, j - 1)] + 1});
+    }
+  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  std::vector<std::size_t> label_for(n, kNone);
+  for (std::size_t i = n, j = m; i > 0 && j > 0;) {
+    if (cost[at(i, j)] == cost[at(i - 1, j - 1)] + replace(i - 1, j - 1)) label_for[--i] = label_of[--j];
+    else if (cost[at(i, j)] == cost[at(i - 1, j)] + 1) --i;
+    else --j;
+  }
+  // The engine's own durations share out each label's time.
+  const Tracks engine = animate(u);
+  std::vector<double> word_length(n, 0.1), phoneme_length(u.phonemes.size(), 0.05);
+  for (const TimedWord& w : engine.words) word_length[w.word] = std::max(0.02, (w.end - w.start).count());
+  for (const TimedPhoneme& p : engine.phonemes) phoneme_length[p.phoneme] = std::max(0.01, (p.end - p.start).count());
+  Alignment out;
+  out.times.word_start.assign(n, Seconds{0.0});
+  out.times.word_end.assign(n, Seconds{0.0});
+  out.word_confidence.assign(n, 0.0);
+  std::vector<bool> timed(n, false);
+  for (std::size_t w = 0; w < n;) {
+    if (label_for[w] == kNone) { ++w; continue; }
+    std::size_t end = w;
+    double total = 0.0;
+    while (end < n && label_for[end] == label_for[w]) total += word_length[end++];
+    const Label& l = labels[label_for[w]];
+    double t = l.start.count();
+    for (std::size_t k = w; k < end; ++k) {
+      const double share = (l.end - l.start).count() * word_length[k] / total;
+      out.times.word_start[k] = Seconds{t}, out.times.word_end[k] = Seconds{t + share};
+      t += share;
+      timed[k] = true;
+      out.word_confidence[k] = 1.0;
+    }
+    w = end;
+  }
+  std::string guessed;
+  for (std::size_t w = 0; w < n;) {
+    if (timed[w]) { ++w; continue; }
+    std::size_t end = w;
+    double total = 0.0;
+    while (end < n && !timed[end]) total += word_length[end++];
+    const double from = w > 0 ? out.times.word_end[w - 1].count() : 0.0;
+    const double to = end < n ? std::max(from, out.times.word_start[end].count()) : from + total;
+    double t = from;
+    for (std::size_t k = w; k < end; ++k) {
+      const double share = (to - from) * word_length[k] / total;
+      out.times.word_start[k] = Seconds{t}, out.times.word_end[k] = Seconds{t + share};
+      t += share;
+      if (!guessed.empty()) guessed += ", ";
+      guessed += words[k];
+    }
+    w = end;
+  }
+  if (!guessed.empty()) out.diagnostics.push_back({Diagnostic::Severity::Warning, "labels: no label times these words, so they share the time around them: " + guessed, {}});
+  // Phonemes share their word's time; pauses fill the gaps between words.
+  out.times.phonemes.start.assign(u.phonemes.size(), Seconds{0.0});
+  out.times.phonemes.end.assign(u.phonemes.size(), Seconds{0.0});
+  for (std::size_t w = 0; w < n; ++w) {
+    const Word& word = u.words[w];
+    double total = 0.0;
+    for (std::uint32_t p = word.phonemes_begin; p < word.phonemes_end; ++p) total += phoneme_length[p];
+    double t = out.times.word_start[w].count();
+    for (std::uint32_t p = word.phonemes_begin; p < word.phonemes_end; ++p) {
+      const double share = (out.times.word_end[w] - out.times.word_start[w]).count() * phoneme_length[p] / total;
+      out.times.phonemes.start[p] = Seconds{t}, out.times.phonemes.end[p] = Seconds{t + share};
+      t += share;
+    }
+  }
+  for (std::size_t p = 0; p < u.phonemes.size(); ++p) {
+    if (u.phonemes[p].phoneme_class != PhonemeClass::Pause) continue;
+    const std::uint32_t next = u.phonemes[p].word;
+    const Seconds before = next > 0 && next <= n ? out.times.word_end[next - 1] : Seconds{0.0};
+    const Seconds after = next < n ? out.times.word_start[next] : before;
+    out.times.phonemes.start[p] = before, out.times.phonemes.end[p] = std::max(before, after);
+  }
+  for (std::size_t w = 0; w + 1 < n; ++w)
+    if ((out.times.word_start[w + 1] - out.times.word_end[w]).count() >= 0.15) out.silences.emplace_back(out.times.word_end[w], out.times.word_start[w + 1]);
+  out.duration = n > 0 ? out.times.word_end.back() : Seconds{0.0};
+  for (const Label& l : labels) out.duration = std::max(out.duration, l.end);
+  return out;
+}
+
+}  // namespace rovis
