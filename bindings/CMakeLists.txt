@@ -6,7 +6,7 @@ if(NOT DEFINED CMAKE_INTERPROCEDURAL_OPTIMIZATION)
 endif()
 pybind11_add_module(_rovis MODULE
   module.cpp declare_errors.cpp declare_text.cpp declare_phonology.cpp declare_tracks.cpp declare_deform.cpp
-  declare_circular.cpp declare_wolf.cpp)
+  declare_circular.cpp declare_wolf.cpp declare_speech.cpp)
 target_link_libraries(_rovis PRIVATE rovis::io rovis::deform)
 rovis_set_warnings(_rovis)
 # pybind11's own headers trip -Wold-style-cast/-Wconversion; they are not ours to fix.

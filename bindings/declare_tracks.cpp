@@ -146,7 +146,7 @@ void declare_tracks(py::module_& m) {
   m.def(
       "animate",
       [](const std::string& text, double rate, double syllables_per_second, const std::string& model,
-         double emotion_intensity, bool blinks, std::uint64_t seed) {
+         double emotion_intensity, bool blinks, std::uint64_t seed, const py::object& timing) {
         AnimationSettings settings;
         settings.rate = rate;
         settings.syllables_per_second = syllables_per_second;
@@ -154,16 +154,19 @@ void declare_tracks(py::module_& m) {
         settings.expressions.emotion_scale = emotion_intensity;
         settings.expressions.blinks = blinks;
         settings.expressions.blink_seed = seed;
+        const Timing* timed = timing_for(timing, text);
         std::shared_ptr<Tracks> tracks;
         {
           py::gil_scoped_release release;
-          tracks = std::make_shared<Tracks>(animate(phonemize(text), settings));
+          tracks = std::make_shared<Tracks>(timed != nullptr ? animate(timed->utterance, timed->alignment.times.phonemes, settings)
+                                                             : animate(phonemize(text), settings));
         }
         return tracks;
       },
       py::arg("text"), py::kw_only(), py::arg("rate") = 1.0, py::arg("syllables_per_second") = 0.0, py::arg("model") = "paper", py::arg("emotion_intensity") = 1.0,
-      py::arg("blinks") = true, py::arg("seed") = 1,
-      "Romanian text to viseme, tongue, emotion, blink and cue tracks. Raises InputError for "
+      py::arg("blinks") = true, py::arg("seed") = 1, py::arg("timing") = py::none(),
+      "Romanian text to viseme, tongue, emotion, blink and cue tracks. With `timing` (rovis.align, rovis.speak, "
+      "rovis.read_timing) the phonemes follow its times, and rate is ignored. Raises InputError for "
       "unreadable text and Error for bad settings (a rate <= 0).");
 
   m.def(

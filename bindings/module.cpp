@@ -11,6 +11,7 @@ PYBIND11_MODULE(_rovis, m) {
   rovis::bindings::declare_errors(m);
   rovis::bindings::declare_text(m);
   rovis::bindings::declare_phonology(m);
+  rovis::bindings::declare_speech(m);
   rovis::bindings::declare_tracks(m);
   rovis::bindings::declare_deform(m);
   rovis::bindings::declare_circular(m);

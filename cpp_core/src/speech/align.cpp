@@ -99,7 +99,7 @@ Alignment align_recording(const Utterance& u, const Sound& recording, const Alig
       if (d < distance) distance = d, best = w;
     }
     if (best == words || ((s1 - s0).count() < kLongPause && !tts_pause[best])) continue;
-    end[best] = std::min(end[best], s0);
+    if (end[best] > s0 + Seconds{0.08}) end[best] = s0;  // a fading vowel runs on below the threshold: trust the warp near the edge
     // A word that starts loud (a vowel, m n l r) starts where the silence ends: the warp may
     // have given its first frames to a like sound before the pause (era | acoperit).
     start[best + 1] = loud_onset(u, u.words[best + 1]) ? s1 : std::max(start[best + 1], s1);
