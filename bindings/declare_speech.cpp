@@ -134,6 +134,15 @@ void declare_speech(py::module_& m) {
       "start runs to the next label.");
 
   m.def(
+      "timing_from_json",
+      [](const std::string& json, const std::string& text) {
+        Utterance u = phonemize(text);
+        Alignment a = alignment_from_json(u, json);
+        return timing_of(text, std::move(u), std::move(a));
+      },
+      py::arg("json"), py::arg("text"), "Timing.to_json() read back for the same text. Raises DataError otherwise.");
+
+  m.def(
       "write_wav",
       [](const std::string& path, py::array_t<float, py::array::c_style | py::array::forcecast> samples, int rate) {
         write_wav(path, sound_of(samples, rate));

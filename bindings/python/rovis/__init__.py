@@ -35,6 +35,7 @@ from ._rovis import (
     read_timing,
     sample_tracks,
     speak,
+    timing_from_json,
     timing_from_labels,
     write_wav,
 )
@@ -72,6 +73,7 @@ __all__ = [
     "read_timing",
     "sample_tracks",
     "speak",
+    "timing_from_json",
     "timing_from_labels",
     "write_wav",
 ]

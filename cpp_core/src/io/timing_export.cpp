@@ -96,4 +96,32 @@ std::string alignment_to_audacity(const Utterance& u, const Alignment& a) {
   return out;
 }
 
+Alignment alignment_from_json(const Utterance& u, std::string_view json) {
+  const nlohmann::json j = nlohmann::json::parse(json, nullptr, false);
+  if (j.is_discarded() || j.value("format", "") != "rovis.alignment") throw DataError("alignment", 1, "not a rovis.alignment JSON document");
+  try {
+    const auto& words = j.at("words");
+    const auto& phonemes = j.at("phonemes");
+    if (words.size() != u.words.size() || phonemes.size() != u.phonemes.size())
+      throw DataError("alignment", 1, "the alignment has " + std::to_string(words.size()) + " words and " + std::to_string(phonemes.size()) +
+                                          " phonemes; the text has " + std::to_string(u.words.size()) + " and " + std::to_string(u.phonemes.size()));
+    Alignment a;
+    a.duration = Seconds{j.value("duration", 0.0)};
+    for (const auto& w : words) {
+      a.times.word_start.emplace_back(w.at("start").get<double>());
+      a.times.word_end.emplace_back(w.at("end").get<double>());
+      a.word_confidence.push_back(w.value("confidence", 1.0));
+    }
+    for (const auto& p : phonemes) {
+      a.times.phonemes.start.emplace_back(p.at("start").get<double>());
+      a.times.phonemes.end.emplace_back(p.at("end").get<double>());
+    }
+    for (const auto& s : j.value("silences", nlohmann::json::array())) a.silences.emplace_back(Seconds{s.at(0).get<double>()}, Seconds{s.at(1).get<double>()});
+    for (const auto& d : j.value("diagnostics", nlohmann::json::array())) a.diagnostics.push_back({Diagnostic::Severity::Warning, d.get<std::string>(), {}});
+    return a;
+  } catch (const nlohmann::json::exception& e) {  // a field missing or of the wrong type
+    throw DataError("alignment", 1, e.what());
+  }
+}
+
 }  // namespace rovis

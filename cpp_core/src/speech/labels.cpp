@@ -203,18 +203,21 @@ std::vector<Label> read_alignment_json(std::string_view content, std::string_vie
 }
 
 std::vector<Label> read_labels(const std::filesystem::path& path) {
+  std::string extension = path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  using Reader = std::vector<Label> (*)(std::string_view, std::string_view);
+  Reader read = extension == ".txt" || extension == ".labels" ? read_audacity_labels
+                : extension == ".textgrid"                     ? read_textgrid_words
+                : extension == ".srt" || extension == ".vtt"   ? read_subtitles
+                : extension == ".json"                         ? read_alignment_json
+                                                               : nullptr;
+  if (read == nullptr)
+    throw Error("unknown label format " + path.string() + ": use Audacity labels (.txt), a Praat TextGrid, subtitles (.srt, .vtt) or RoVis's alignment (.json)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error("cannot read " + path.string());
   std::ostringstream buffer;
   buffer << in.rdbuf();
-  const std::string content = buffer.str(), name = path.filename().string();
-  std::string extension = path.extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (extension == ".txt" || extension == ".labels") return read_audacity_labels(content, name);
-  if (extension == ".textgrid") return read_textgrid_words(content, name);
-  if (extension == ".srt" || extension == ".vtt") return read_subtitles(content, name);
-  if (extension == ".json") return read_alignment_json(content, name);
-  throw Error("unknown label format " + path.string() + ": use Audacity labels (.txt), a Praat TextGrid, subtitles (.srt, .vtt) or RoVis's alignment (.json)");
+  return read(buffer.str(), path.filename().string());
 }
 
 Alignment timing_from_labels(const Utterance& u, const std::vector<Label>& given) {
