@@ -1,5 +1,5 @@
 """The main job inside headless Blender (run by scripts/demo): the bundled head says the text.
-Writes demo.blend (head, animation, camera, lights, the guide sound), demo.glb, demo.mp4
+Writes demo.blend (head, animation timed to espeak-ng's voice, camera, lights, the voice), demo.glb, demo.mp4
 (640x480 H.264 + AAC), curves.png and contact_sheet.png to --out, printing each file and how
 long each step took.
 
@@ -105,12 +105,25 @@ def main():
 
     obj = steps.run("head", head)
     scene = bpy.context.scene
+    # The voice first: espeak-ng says the text, and the animation follows its phonemes' times.
+    def voice():
+        samples, rate, timing = core.speak(args.text, voice="ro", words_per_minute=150)
+        core.write_wav(paths["guide.wav"], samples, rate)
+        stage.add_guide_sound(scene, paths["guide.wav"], 1, name="RoVis voice")
+        return timing
+
+    timing = steps.run("voice", voice, paths["guide.wav"])
+    tracks = core.animate(args.text, timing=timing)  # the contact sheet's syllables, on the voice's times
     summary = steps.run("animate", lambda: api.generate(obj, args.text, frame_start=1, caption_mode="WORD",
-                                                      caption_display="OBJECT"))
+                                                      caption_display="OBJECT", timing=timing))
     scene.frame_start = 1
     scene.frame_end = args.frames or math.ceil(summary["frame_end"]) + round(args.fps / 4)
-    steps.run("stage, voice", lambda: stage.stage_clip(scene, obj, args.text, summary["duration"], paths["demo.mp4"],
-                                                      paths["guide.wav"], args.quality), paths["guide.wav"])
+
+    def staging():
+        stage.frame_the_face(scene, obj)
+        stage.set_render(scene, paths["demo.mp4"], args.quality)
+
+    steps.run("stage", staging)
     steps.run("save .blend", lambda: bpy.ops.wm.save_as_mainfile(filepath=paths["demo.blend"]), paths["demo.blend"])
     steps.run("export .glb", lambda: api.export_gltf(obj, paths["demo.glb"]), paths["demo.glb"])
 

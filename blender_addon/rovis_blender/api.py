@@ -7,11 +7,17 @@
     summary = rovis.generate(head, "<vesel> Bună ziua! <vesel>", rate=0.8)
     rovis.export_gltf(head, "/tmp/hello.glb")   # also export_fbx
     rovis.clear(head)
+
+    scene = bpy.context.scene                      # time to a recording instead of the text:
+    scene.rovis.audio_source, scene.rovis.audio_file = "FILE", "//voice.wav"
+    rovis.align_audio(scene, "Bună ziua!")         # word markers, the sound in the sequencer
+    rovis.generate(head, "Bună ziua!", timing=rovis.scene_timing(scene, "Bună ziua!")[0])
 """
+from .adapters.audio import align as align_audio, stored_timing as scene_timing
 from .adapters.circular import bake_frames_copy as bake_circular_frames
 from .adapters.circular import bake_point_cache as bake_circular, unbake as unbake_circular
 from .adapters.export import export_fbx, export_gltf
 from .adapters.generate import clear, generate
 from .adapters.head import add_head, add_wolf, head_parts, set_cutaway, set_emotion_masks, set_transparency
 
-__all__ = ["add_head", "add_wolf", "bake_circular", "bake_circular_frames", "clear", "export_fbx", "export_gltf", "generate", "head_parts", "set_cutaway", "set_emotion_masks", "set_transparency", "unbake_circular"]
+__all__ = ["add_head", "add_wolf", "align_audio", "bake_circular", "bake_circular_frames", "clear", "export_fbx", "export_gltf", "generate", "head_parts", "scene_timing", "set_cutaway", "set_emotion_masks", "set_transparency", "unbake_circular"]

@@ -70,15 +70,16 @@ class ROVIS_OT_generate(ActiveObjectOperator, bpy.types.Operator):
                                    description="The text to say; empty takes the panel's")
 
     def execute(self, context):
-        from .adapters import generate
+        from .adapters import audio, generate
 
         settings = context.scene.rovis
         text = self.text or settings.spoken_text()
         try:
+            timing, frame_start = audio.stored_timing(context.scene, text)
             result = generate.generate(
                 context.active_object, text, rate=settings.rate, model=settings.model,
                 emotion_intensity=settings.emotion_intensity, blinks=settings.blinks, seed=settings.seed,
-                frame_start=settings.frame_start, density=settings.density,
+                frame_start=frame_start, density=settings.density, timing=timing,
                 preset=None if settings.preset == "AUTO" else settings.preset,
                 on_missing="skip" if settings.skip_missing else "error",
                 caption_mode="NONE" if settings.hide_text else settings.caption,
@@ -96,6 +97,33 @@ class ROVIS_OT_generate(ActiveObjectOperator, bpy.types.Operator):
             self.report({"WARNING"}, "skipped shape keys the rig lacks: " + ", ".join(result["skipped"]))
         self.report({"INFO"}, f"RoVis: {result['keys']} keys on {result['curves']} shape keys, "
                               f"frames {result['frame_start']}-{result['frame_end']:.0f}")
+        return {"FINISHED"}
+
+
+class ROVIS_OT_align(bpy.types.Operator):
+    """Time the text to the Audio section's source: the words become timeline markers, and Generate follows them"""
+
+    bl_idname = "rovis.align"
+    bl_label = "Align"
+    bl_options = {"REGISTER", "UNDO"}
+
+    def execute(self, context):
+        from .adapters import audio
+
+        settings = context.scene.rovis
+        try:
+            result = audio.align(context.scene, settings.spoken_text())
+        except (ValueError, RuntimeError) as error:  # the core's Error and DataError, bad settings
+            message = str(error)
+            if settings.hide_text and hasattr(error, "line"):
+                message = f"{error.line}:{error.column}: the hidden text cannot be read there"
+            self.report({"ERROR"}, message)
+            return {"CANCELLED"}
+        for warning in result["diagnostics"]:
+            self.report({"WARNING"}, warning)
+        if result.get("low_confidence"):
+            self.report({"WARNING"}, "RoVis is unsure of: " + ", ".join(result["low_confidence"]))
+        self.report({"INFO"}, f"RoVis: {result['words']} words timed, {result['markers']} markers from frame {result['frame_start']}")
         return {"FINISHED"}
 
 
@@ -335,7 +363,7 @@ properties = {
         default=False, update=_update_cutaway),
 }
 
-classes = (ROVIS_OT_describe_text, ROVIS_OT_add_head, ROVIS_OT_generate, ROVIS_OT_clear, ROVIS_OT_preview,
+classes = (ROVIS_OT_describe_text, ROVIS_OT_add_head, ROVIS_OT_generate, ROVIS_OT_clear, ROVIS_OT_align, ROVIS_OT_preview,
            ROVIS_OT_mapping_fill, ROVIS_OT_mapping_edit, ROVIS_OT_emotion_masks, ROVIS_OT_export_gltf,
            ROVIS_OT_export_fbx, ROVIS_OT_bake_circular)
 menus = ((bpy.types.VIEW3D_MT_mesh_add, draw_add_menu), (bpy.types.TOPBAR_MT_file_export, draw_export_menu))

@@ -3,7 +3,7 @@ import bpy
 
 from . import translations
 from .adapters import caption
-from .logic import mapping
+from .logic import audio, mapping
 
 
 # Blender keeps only pointers to a dynamic enum's strings: build the list once and hold it.
@@ -52,6 +52,20 @@ class RoVisSettings(bpy.types.PropertyGroup):
         ("WORD", "Word", "The word being said, as written"),
         ("SYLLABLE", "Syllable", "The syllable being said")))
     caption_display: bpy.props.EnumProperty(name="Show as", items=caption.DISPLAYS)
+    # Audio: what times the animation (logic/audio.py, adapters/audio.py).
+    audio_source: bpy.props.EnumProperty(name="Timing from", items=audio.SOURCES)
+    audio_strip: bpy.props.StringProperty(name="Sound strip", description="The sequencer's sound strip of the recording")
+    audio_file: bpy.props.StringProperty(name="Sound file", subtype="FILE_PATH", description="A recording of the text")
+    labels_file: bpy.props.StringProperty(name="Label file", subtype="FILE_PATH",
+                                          description="Audacity labels (.txt), a Praat TextGrid, SRT or VTT subtitles")
+    voice: bpy.props.StringProperty(name="Voice", default="ro",
+                                    description="espeak-ng's voice: ro, or a variant such as ro+m3, ro+f2")
+    voice_wpm: bpy.props.IntProperty(name="Words per minute", default=150, min=80, max=450)
+    # The last alignment, kept with the .blend so that Generate follows it without aligning again.
+    timing_json: bpy.props.StringProperty(options={"HIDDEN"})
+    timing_text: bpy.props.StringProperty(options={"HIDDEN"})
+    timing_frame: bpy.props.IntProperty(options={"HIDDEN"}, default=1)
+    audio_markers: bpy.props.StringProperty(options={"HIDDEN"}, description="The word markers RoVis made")
 
     def spoken_text(self):
         if self.hide_text:

@@ -17,6 +17,10 @@ ROMANIAN = {
     "Fill from Preset": "Completează din model", "Mapping Table": "Tabelul de corespondență", "Mask Emotions": "Mascează emoțiile", "Channel": "Canal", "Shape key": "Cheie de formă", "Weight": "Pondere",
     "Interpolation": "Interpolare", "Linear": "Liniară", "Circular": "Circulară", "Bake Circular": "Coace circular",
     "Overlay": "Suprapus", "Text object": "Obiect text", "Show as": "Afișare",
+    "Audio": "Sunet", "Timing from": "Ritmul după", "Align": "Aliniază", "Words per minute": "Cuvinte pe minut",
+    "Text only": "Doar textul", "Synthesized voice": "Voce sintetizată", "Sound strip": "Bandă de sunet",
+    "Sound file": "Fișier de sunet", "Label file": "Fișier de etichete", "Timeline markers": "Marcaje pe cronologie",
+    "The sequencer has no strips": "Secvențiatorul nu are benzi",
 }
 translations_dict = {"ro_RO": {("*", en): ro for en, ro in ROMANIAN.items()}}
 translations_dict["ro_RO"].update({("Operator", en): ro for en, ro in ROMANIAN.items()})

@@ -49,6 +49,26 @@ class VIEW3D_PT_rovis(SidebarPanel, bpy.types.Panel):
         col.prop(settings, "frame_start", text=tr("Start frame"))
         col.prop(context.scene.render, "fps")
 
+        box = layout.box()
+        box.label(text=tr("Audio"), icon="SOUND")
+        box.prop(settings, "audio_source", text=tr("Timing from"))
+        if settings.audio_source == "VOICE":
+            row = box.row(align=True)
+            row.prop(settings, "voice", text="")
+            row.prop(settings, "voice_wpm", text=tr("Words per minute"))
+        elif settings.audio_source == "STRIP":
+            editor = context.scene.sequence_editor
+            if editor is not None:
+                box.prop_search(settings, "audio_strip", editor, "strips" if hasattr(editor, "strips") else "sequences", text="")
+            else:
+                box.label(text=tr("The sequencer has no strips"), icon="INFO")
+        elif settings.audio_source == "FILE":
+            box.prop(settings, "audio_file", text="")
+        elif settings.audio_source == "LABELS":
+            box.prop(settings, "labels_file", text="")
+        if settings.audio_source != "NONE":
+            box.operator("rovis.align", text=tr("Align"), icon="MARKER_HLT")
+
         col = layout.column(align=True)
         col.label(text=tr("Face"), icon="USER")
         col.prop(settings, "emotion_intensity", text=tr("Emotion"))

@@ -202,3 +202,23 @@ def test_a_clip_cannot_join_a_glb_that_has_animations_or_the_wrong_number_of_fra
         gltf.with_weights_animation(animated, blob, "y", [0.0], {1: np.zeros((1, 2))})
     with pytest.raises(ValueError, match="not a glTF"):
         gltf.read_glb(b"PK\3\4" + bytes(20))
+
+
+def test_markers_become_labels_and_words_become_markers():
+    from rovis_blender.logic import audio
+
+    labels = audio.marker_labels([(50, "copii"), (5, "Bună"), (2, "before"), (20, "ziua"), (30, " ")], frame_start=5, fps=25)
+    assert labels == [(0.0, -1.0, "Bună"), (0.6, -1.0, "ziua"), (1.8, -1.0, "copii")], "sorted, from the start frame, unnamed ones left out"
+    with pytest.raises(ValueError, match="no timeline markers from frame 100"):
+        audio.marker_labels([(5, "Bună")], frame_start=100, fps=25)
+    timing = rovis.timing_from_labels(labels, "Bună ziua, copii.")
+    assert audio.word_markers(timing.words, 5, 25) == [("bună", 5), ("ziua", 20), ("copii", 50)]
+
+
+def test_only_the_markers_rovis_made_and_nobody_touched_are_replaced():
+    from rovis_blender.logic import audio
+
+    made = [("bună", 10), ("ziua", 16)]
+    assert audio.decode_made(audio.encode_made(made)) == made
+    scene_markers = [("bună", 10), ("ziua", 18), ("cue: door", 3)]  # the user moved "ziua"
+    assert audio.ours(scene_markers, made) == [("bună", 10)]

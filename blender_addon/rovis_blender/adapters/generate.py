@@ -18,10 +18,11 @@ def animated_objects(obj):
 
 def generate(obj, text, *, rate=1.0, syllables_per_second=0.0, model="paper", emotion_intensity=1.0, blinks=True, seed=1,
              fps=None, frame_start=None, density="bezier", tolerance=0.01, preset=None, on_missing="error",
-             caption_mode="NONE", caption_display="OVERLAY"):
+             caption_mode="NONE", caption_display="OVERLAY", timing=None):
     """Animates `obj` saying `text`. Everything is worked out first; Blender data changes only
     when it all succeeded. Raises the core's InputError (with line:column) for bad text,
-    MappingError for a rig that lacks keys, ValueError for bad settings. Returns a summary."""
+    MappingError for a rig that lacks keys, ValueError for bad settings. With `timing` (a
+    rovis.Timing for this text) the phonemes follow a sound's times. Returns a summary."""
     core = native.require_core()
     scene = bpy.context.scene
     settings = keyplan.Settings(fps=fps or scene.render.fps / scene.render.fps_base,
@@ -36,7 +37,7 @@ def generate(obj, text, *, rate=1.0, syllables_per_second=0.0, model="paper", em
     else:
         chosen, keys_by_object = chosen_preset(obj, preset)
     tracks = core.animate(text, rate=rate, syllables_per_second=syllables_per_second, model=model,
-                          emotion_intensity=emotion_intensity, blinks=blinks, seed=seed)
+                          emotion_intensity=emotion_intensity, blinks=blinks, seed=seed, timing=timing)
     mapped = mapping.resolve(chosen, tracks.channels, keys_by_object, on_missing)
     plans = keyplan.plan_curves(tracks, mapped, settings, fit_samples=core.fit_samples)
     captions = caption.caption_timeline(tracks, text, caption_mode)
