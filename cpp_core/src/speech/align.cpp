@@ -134,8 +134,9 @@ Alignment align_recording(const Utterance& u, const Sound& recording, const Alig
 
   // Confidence: how well the word's frames matched, against the whole path's median.
   std::vector<float> costs = path.cost;
-  std::nth_element(costs.begin(), costs.begin() + static_cast<std::ptrdiff_t>(costs.size() / 2), costs.end());
-  const double median = std::max(1e-6f, costs[costs.size() / 2]);
+  const auto middle = costs.begin() + static_cast<std::ptrdiff_t>(costs.size() / 2);
+  std::nth_element(costs.begin(), middle, costs.end());
+  const double median = middle == costs.end() ? 1.0 : std::max(1e-6, static_cast<double>(*middle));
   const double synthesized = static_cast<double>(a_last + 1 - a_first) * kHop, recorded = (speech_end - speech_start).count();
   const double ratio = recorded / std::max(1e-3, synthesized);
   out.word_confidence.assign(words, 0.0);
