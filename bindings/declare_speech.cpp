@@ -113,12 +113,13 @@ void declare_speech(py::module_& m) {
       "read_timing",
       [](const std::string& path, const std::string& text) {
         Utterance u = phonemize(text);
-        Alignment a = timing_from_labels(u, read_labels(path));
+        Alignment a = timing_from_labels(u, read_labels(path), read_label_phones(path));
         return timing_of(text, std::move(u), std::move(a));
       },
       py::arg("path"), py::arg("text"),
-      "Word or phrase times of `text` from Audacity labels (.txt), a Praat TextGrid, subtitles (.srt, .vtt) or "
-      "rovis align's JSON. Raises DataError naming the file and line for bad content.");
+      "Word or phrase times of `text` from Audacity labels (.txt), a Praat TextGrid (its phones tier too, as the "
+      "Montreal Forced Aligner writes it), subtitles (.srt, .vtt) or rovis align's JSON. Raises DataError naming "
+      "the file and line for bad content.");
 
   m.def(
       "timing_from_labels",

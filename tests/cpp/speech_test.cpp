@@ -297,5 +297,26 @@ TEST(Labels, WordAndPhraseTimesFitTheUtterance) {
   EXPECT_NEAR(t.words.back().end.count(), 3.0, 1e-9);
 }
 
+// The Montreal Forced Aligner writes a words tier and a phones tier: the phones time RoVis's
+// phonemes, matched as espeak-ng's are (its "ɡ" is RoVis's g).
+TEST(Labels, AForcedAlignersPhoneTierTimesThePhonemes) {
+  const Utterance u = phonemize("mama bagă");
+  const std::vector<Label> words = {{Seconds{0.2}, Seconds{0.6}, "mama"}, {Seconds{0.6}, Seconds{1.1}, "bagă"}};
+  const std::vector<Label> phones = {{Seconds{0.2}, Seconds{0.25}, "m"}, {Seconds{0.25}, Seconds{0.45}, "a"},
+                                     {Seconds{0.45}, Seconds{0.5}, "m"}, {Seconds{0.5}, Seconds{0.6}, "a"},
+                                     {Seconds{0.6}, Seconds{0.7}, "b"},  {Seconds{0.7}, Seconds{0.9}, "a"},
+                                     {Seconds{0.9}, Seconds{0.95}, "ɡ"}, {Seconds{0.95}, Seconds{1.1}, "ə"}};
+  const Alignment a = timing_from_labels(u, words, phones);
+  const std::vector<double> starts = {0.2, 0.25, 0.45, 0.5, 0.6, 0.7, 0.9, 0.95};
+  std::size_t k = 0;
+  for (std::size_t p = 0; p < u.phonemes.size(); ++p) {
+    if (u.phonemes[p].phoneme_class == PhonemeClass::Pause) continue;
+    EXPECT_NEAR(a.times.phonemes.start[p].count(), starts[k++], 1e-9) << u.phonemes[p].ipa;
+  }
+  EXPECT_EQ(k, starts.size());
+  const Alignment spread = timing_from_labels(u, words);
+  EXPECT_GT(std::abs(spread.times.phonemes.start[1].count() - 0.25), 0.01) << "without phones the engine's durations share the word";
+}
+
 }  // namespace
 }  // namespace rovis

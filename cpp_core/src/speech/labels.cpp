@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
+#include <initializer_list>
 #include <limits>
 #include <sstream>
 
@@ -98,7 +100,9 @@ std::vector<Label> read_audacity_labels(std::string_view content, std::string_vi
   return labels;
 }
 
-std::vector<Label> read_textgrid_words(std::string_view content, std::string_view name) {
+namespace {
+// Every tier of a TextGrid: (name, labels), interval and point tiers alike.
+std::vector<std::pair<std::string, std::vector<Label>>> textgrid_tiers(std::string_view content, std::string_view name) {
   // Long and short TextGrids hold the same values in the same order; the long one adds names
   // ("xmin =") and indices ("[3]:"). Read the values only: numbers, strings and flags.
   struct Value {
@@ -153,8 +157,7 @@ std::vector<Label> read_textgrid_words(std::string_view content, std::string_vie
   seconds(), seconds();
   if (at < values.size() && values[at].text == "<exists>") ++at;
   const auto tiers = static_cast<std::size_t>(seconds());
-  std::vector<Label> first_tier, words;
-  bool found_words = false;
+  std::vector<std::pair<std::string, std::vector<Label>>> out;
   for (std::size_t t = 0; t < tiers; ++t) {
     const std::string kind = next(true).text, tier_name = next(true).text;
     seconds(), seconds();
@@ -169,11 +172,34 @@ std::vector<Label> read_textgrid_words(std::string_view content, std::string_vie
         labels.push_back({Seconds{time}, Seconds{-1.0}, next(true).text});
       }
     }
-    if (kind == "IntervalTier" && t == 0) first_tier = labels;
-    if (!found_words && (tier_name == "words" || tier_name == "word" || tier_name == "cuvinte")) words = labels, found_words = true;
+    out.emplace_back(kind == "IntervalTier" ? tier_name : "", std::move(labels));  // point tiers time no words
   }
-  return found_words ? words : first_tier;
+  return out;
 }
+
+const std::vector<Label>* tier_named(const std::vector<std::pair<std::string, std::vector<Label>>>& tiers,
+                                     std::initializer_list<std::string_view> names) {
+  for (const auto& [tier, labels] : tiers)
+    for (std::string_view n : names)
+      if (tier == n) return &labels;
+  return nullptr;
+}
+}  // namespace
+
+std::vector<Label> read_textgrid_words(std::string_view content, std::string_view name) {
+  const auto tiers = textgrid_tiers(content, name);
+  if (const auto* words = tier_named(tiers, {"words", "word", "cuvinte"})) return *words;
+  for (const auto& [tier, labels] : tiers)
+    if (!tier.empty()) return labels;  // the first interval tier
+  return {};
+}
+
+std::vector<Label> read_textgrid_phones(std::string_view content, std::string_view name) {
+  const auto tiers = textgrid_tiers(content, name);
+  const auto* phones = tier_named(tiers, {"phones", "phone", "foneme"});
+  return phones != nullptr ? *phones : std::vector<Label>{};
+}
+
 
 std::vector<Label> read_subtitles(std::string_view content, std::string_view name) {
   std::vector<Label> labels;
@@ -202,9 +228,24 @@ std::vector<Label> read_alignment_json(std::string_view content, std::string_vie
   return labels;
 }
 
-std::vector<Label> read_labels(const std::filesystem::path& path) {
+namespace {
+std::string lower_extension(const std::filesystem::path& path) {
   std::string extension = path.extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return extension;
+}
+
+std::string file_content(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("cannot read " + path.string());
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+}  // namespace
+
+std::vector<Label> read_labels(const std::filesystem::path& path) {
+  const std::string extension = lower_extension(path);
   using Reader = std::vector<Label> (*)(std::string_view, std::string_view);
   Reader read = extension == ".txt" || extension == ".labels" ? read_audacity_labels
                 : extension == ".textgrid"                     ? read_textgrid_words
@@ -213,14 +254,15 @@ std::vector<Label> read_labels(const std::filesystem::path& path) {
                                                                : nullptr;
   if (read == nullptr)
     throw Error("unknown label format " + path.string() + ": use Audacity labels (.txt), a Praat TextGrid, subtitles (.srt, .vtt) or RoVis's alignment (.json)");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("cannot read " + path.string());
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return read(buffer.str(), path.filename().string());
+  return read(file_content(path), path.filename().string());
 }
 
-Alignment timing_from_labels(const Utterance& u, const std::vector<Label>& given) {
+std::vector<Label> read_label_phones(const std::filesystem::path& path) {
+  if (lower_extension(path) != ".textgrid") return {};
+  return read_textgrid_phones(file_content(path), path.filename().string());
+}
+
+Alignment timing_from_labels(const Utterance& u, const std::vector<Label>& given, const std::vector<Label>& phones) {
   // Labels in time order; an open end runs to the next label's start.
   std::vector<Label> labels;
   for (const Label& l : given)
@@ -320,6 +362,28 @@ Alignment timing_from_labels(const Utterance& u, const std::vector<Label>& given
       const double share = (out.times.word_end[w] - out.times.word_start[w]).count() * phoneme_length[p] / total;
       out.times.phonemes.start[p] = Seconds{t}, out.times.phonemes.end[p] = Seconds{t + share};
       t += share;
+    }
+  }
+  // A phone tier (the Montreal Forced Aligner's) times the phonemes of the words it falls in,
+  // matched to RoVis's as the synthesizer's are.
+  if (!phones.empty()) {
+    std::vector<SpokenPhoneme> spoken;
+    for (const Label& l : phones) {
+      if (is_silence_label(l.text) || l.end <= l.start) continue;
+      const Seconds middle = (l.start + l.end) / 2.0;
+      for (std::uint32_t w = 0; w < n; ++w)
+        if (timed[w] && middle >= out.times.word_start[w] && middle < out.times.word_end[w]) {
+          spoken.push_back({std::string(trimmed(l.text)), l.start, l.end, w});
+          break;
+        }
+    }
+    const SpeechTimes fine = match_phonemes(u, spoken, out.duration);
+    std::vector<bool> has_phones(n, false);
+    for (const SpokenPhoneme& p : spoken) has_phones[p.word] = true;
+    for (std::uint32_t w = 0; w < n; ++w) {
+      if (!has_phones[w]) continue;
+      for (std::uint32_t p = u.words[w].phonemes_begin; p < u.words[w].phonemes_end; ++p)
+        out.times.phonemes.start[p] = fine.phonemes.start[p], out.times.phonemes.end[p] = fine.phonemes.end[p];
     }
   }
   for (std::size_t p = 0; p < u.phonemes.size(); ++p) {

@@ -22,19 +22,24 @@ struct Label {
 
 // Parsers. `name` is the file's name for errors: rovis::DataError names it and the line.
 std::vector<Label> read_audacity_labels(std::string_view content, std::string_view name);
-std::vector<Label> read_textgrid_words(std::string_view content, std::string_view name);  // tier "words", else the first interval tier
+std::vector<Label> read_textgrid_words(std::string_view content, std::string_view name);   // tier "words", else the first interval tier
+std::vector<Label> read_textgrid_phones(std::string_view content, std::string_view name);  // tier "phones", else none
 std::vector<Label> read_subtitles(std::string_view content, std::string_view name);        // SRT or WebVTT
 std::vector<Label> read_alignment_json(std::string_view content, std::string_view name);   // rovis.alignment (docs/audio.md)
 
 // The file's labels, by its extension (.txt Audacity, .TextGrid, .srt, .vtt, .json). Throws
 // rovis::Error for an unreadable file or an unknown extension, DataError for bad content.
 std::vector<Label> read_labels(const std::filesystem::path& path);
+// A TextGrid's phone tier (empty for other files and for TextGrids without one).
+std::vector<Label> read_label_phones(const std::filesystem::path& path);
 
 // The labels fitted to the utterance: label words are matched to the utterance's words in order
 // (so a missing or extra word costs only itself); the words of a label share its time, and a
 // word's phonemes share the word's, in proportion to the engine's own durations. Words no label
 // covers take their share of the time between their neighbours (a diagnostic says which).
-// Every word's confidence is 1 where a label timed it, 0 where it was guessed.
-Alignment timing_from_labels(const Utterance& u, const std::vector<Label>& labels);
+// Every word's confidence is 1 where a label timed it, 0 where it was guessed. `phones` (a
+// TextGrid's phone tier) then times the phonemes of each labelled word they fall in, matched to
+// RoVis's phonemes as espeak-ng's are (match_phonemes).
+Alignment timing_from_labels(const Utterance& u, const std::vector<Label>& labels, const std::vector<Label>& phones = {});
 
 }  // namespace rovis
