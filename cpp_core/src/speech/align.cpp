@@ -83,9 +83,10 @@ Alignment align_recording(const Utterance& u, const Sound& recording, const Alig
   }
   std::vector<Seconds> start = mapped_start, end = mapped_end;
   // A silence inside the speech is a pause when it is long, or when the synthesizer paused there
-  // too (a weak fricative or a stop's closure is quiet for a while as well). A word boundary the
-  // warp put inside such a silence moves to its edge; boundaries are never pulled into speech,
-  // where a reverberant room's tail would drag them.
+  // too (a weak fricative or a stop's closure is quiet for a while as well). A word end the warp
+  // put well inside it moves back to its start (not one near its start: a fading vowel, or a
+  // reverberant room's tail, keeps the silence's start late); the next word starts no earlier
+  // than its end.
   const Seconds speech_start{static_cast<double>(b_first) * kHop}, speech_end{static_cast<double>(b_last + 1) * kHop};
   std::vector<bool> tts_pause(words, false);  // after word w
   for (std::size_t w = 0; w + 1 < words; ++w) tts_pause[w] = (tts.times.word_start[w + 1] - tts.times.word_end[w]).count() >= 0.05;
@@ -123,14 +124,7 @@ Alignment align_recording(const Utterance& u, const Sound& recording, const Alig
       out.times.phonemes.start[p] = move(tts.times.phonemes.start[p]);
       out.times.phonemes.end[p] = std::max(out.times.phonemes.start[p], move(tts.times.phonemes.end[p]));
     }
-  for (std::size_t p = 0; p < n; ++p) {
-    if (u.phonemes[p].phoneme_class != PhonemeClass::Pause) continue;
-    const std::uint32_t next = u.phonemes[p].word;  // a pause belongs to the word after it
-    const Seconds before = next > 0 && next <= words ? end[next - 1] : Seconds{0.0};
-    const Seconds after = next < words ? start[next] : out.duration;
-    out.times.phonemes.start[p] = before;
-    out.times.phonemes.end[p] = std::max(before, after);
-  }
+  time_pauses(u, out.times, out.duration);
 
   // Confidence: how well the word's frames matched, against the whole path's median.
   std::vector<float> costs = path.cost;

@@ -350,6 +350,8 @@ Alignment timing_from_labels(const Utterance& u, const std::vector<Label>& given
     w = end;
   }
   if (!guessed.empty()) out.diagnostics.push_back({Diagnostic::Severity::Warning, "labels: no label times these words, so they share the time around them: " + guessed, {}});
+  out.duration = n > 0 ? out.times.word_end.back() : Seconds{0.0};
+  for (const Label& l : labels) out.duration = std::max(out.duration, l.end);
   // Phonemes share their word's time; pauses fill the gaps between words.
   out.times.phonemes.start.assign(u.phonemes.size(), Seconds{0.0});
   out.times.phonemes.end.assign(u.phonemes.size(), Seconds{0.0});
@@ -386,17 +388,9 @@ Alignment timing_from_labels(const Utterance& u, const std::vector<Label>& given
         out.times.phonemes.start[p] = fine.phonemes.start[p], out.times.phonemes.end[p] = fine.phonemes.end[p];
     }
   }
-  for (std::size_t p = 0; p < u.phonemes.size(); ++p) {
-    if (u.phonemes[p].phoneme_class != PhonemeClass::Pause) continue;
-    const std::uint32_t next = u.phonemes[p].word;
-    const Seconds before = next > 0 && next <= n ? out.times.word_end[next - 1] : Seconds{0.0};
-    const Seconds after = next < n ? out.times.word_start[next] : before;
-    out.times.phonemes.start[p] = before, out.times.phonemes.end[p] = std::max(before, after);
-  }
   for (std::size_t w = 0; w + 1 < n; ++w)
     if ((out.times.word_start[w + 1] - out.times.word_end[w]).count() >= 0.15) out.silences.emplace_back(out.times.word_end[w], out.times.word_start[w + 1]);
-  out.duration = n > 0 ? out.times.word_end.back() : Seconds{0.0};
-  for (const Label& l : labels) out.duration = std::max(out.duration, l.end);
+  time_pauses(u, out.times, out.duration);
   return out;
 }
 

@@ -231,19 +231,21 @@ SpeechTimes match_phonemes(const Utterance& u, const std::vector<SpokenPhoneme>&
   }
   SpeechTimes out;
   for (const Interval& w : words) out.word_start.emplace_back(w.start), out.word_end.emplace_back(w.end);
-  // A pause lasts from the end of the word before it to the start of the word after it.
+  for (const Interval& t : times) out.phonemes.start.emplace_back(t.start), out.phonemes.end.emplace_back(t.end);
+  time_pauses(u, out, total);
+  return out;
+}
+
+void time_pauses(const Utterance& u, SpeechTimes& times, Seconds total) {
+  const std::size_t words = times.word_start.size();
   for (std::size_t p = 0; p < u.phonemes.size(); ++p) {
     if (u.phonemes[p].phoneme_class != PhonemeClass::Pause) continue;
-    double before = 0.0;
-    for (std::size_t q = p; q-- > 0;)
-      if (u.phonemes[q].phoneme_class != PhonemeClass::Pause) { before = times[q].end; break; }
-    double after = total.count();
-    for (std::size_t q = p + 1; q < u.phonemes.size(); ++q)
-      if (u.phonemes[q].phoneme_class != PhonemeClass::Pause) { after = times[q].start; break; }
-    times[p] = {before, std::max(before, after), true};
+    const std::uint32_t next = u.phonemes[p].word;  // a pause belongs to the word after it
+    const Seconds before = next > 0 && next <= words ? times.word_end[next - 1] : Seconds{0.0};
+    const Seconds after = next < words ? times.word_start[next] : std::max(before, total);
+    times.phonemes.start[p] = before;
+    times.phonemes.end[p] = std::max(before, after);
   }
-  for (const Interval& t : times) out.phonemes.start.emplace_back(t.start), out.phonemes.end.emplace_back(t.end);
-  return out;
 }
 
 Synthesis synthesize(const Utterance& u, const VoiceSettings& voice) {

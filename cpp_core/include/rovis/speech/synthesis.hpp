@@ -49,4 +49,8 @@ Synthesis synthesize(const Utterance& u, const VoiceSettings& voice = {});
 // of its neighbours' time. Words espeak-ng skipped get a share of the gap they fall in.
 SpeechTimes match_phonemes(const Utterance& u, const std::vector<SpokenPhoneme>& spoken, Seconds total);
 
+// Times every pause of the utterance from the end of the word before it to the start of the
+// word after it (`total` after the last word), from `times`' word times.
+void time_pauses(const Utterance& u, SpeechTimes& times, Seconds total);
+
 }  // namespace rovis
