@@ -44,6 +44,13 @@ add_test(NAME python.example_plot_dominance
 set_tests_properties(python.example_plot_dominance PROPERTIES LABELS python
   ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python" PASS_REGULAR_EXPRESSION "wrote .*dominance.png")
 
+# The aligner on a small version of its accuracy set (espeak-ng voices and speeds, sox noise and
+# reverb): every condition must meet the issue's goal (median <= 20 ms, p90 <= 60 ms).
+add_test(NAME python.align_accuracy
+  COMMAND ${Python_EXECUTABLE} "${PROJECT_SOURCE_DIR}/benchmarks/align_accuracy.py" --quick --check
+          --rovis "$<TARGET_FILE:rovis_cli>" --out "${CMAKE_CURRENT_BINARY_DIR}/align_accuracy")
+set_tests_properties(python.align_accuracy PROPERTIES LABELS python TIMEOUT 300)
+
 # Every Blender lane runs the same add-on tests through the same harness, and proves the
 # harness once per lane: a deliberately failing test must turn the run red (expect_failure.py
 # checks both the non-zero exit and that the failure was that assertion, inside Blender).
