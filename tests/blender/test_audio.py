@@ -98,3 +98,15 @@ def test_bad_sources_are_reported_and_change_nothing(api, tmp_path):
             bpy.ops.rovis.align()
         assert list(scene.timeline_markers) == [user_marker] and not sound_strips(scene)
         assert scene.rovis.timing_json == ""
+
+
+def test_a_sound_file_joins_the_sequencer_linked_not_packed(api, core, tmp_path):
+    scene, head = fresh_scene(api)
+    samples, rate, truth = core.speak(TEXT, voice="ro+m1", words_per_minute=160)
+    path = str(tmp_path / "take 3.wav")
+    core.write_wav(path, samples, rate)
+    scene.rovis.audio_source, scene.rovis.audio_file, scene.rovis.frame_start = "FILE", path, 5
+    assert bpy.ops.rovis.align() == {"FINISHED"}
+    strip = next(s for s in sound_strips(scene) if s.name == "RoVis voice")
+    assert strip.frame_start == 5 and strip.sound.packed_file is None, "the actor's file stays linked"
+    assert abs({m.name: m.frame for m in scene.timeline_markers}["astăzi"] - (5 + truth.words[3]["start"] * 24)) <= 1.0

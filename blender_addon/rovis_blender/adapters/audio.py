@@ -90,14 +90,12 @@ def align(scene, text):
     if timing is None:
         settings.timing_json = settings.timing_text = ""
         return {"words": 0, "markers": 0, "diagnostics": [], "frame_start": frame_start}
-    sound_path = None
-    if voice is not None:
+    if voice is not None:  # RoVis's own sound travels with the .blend
         sound_path = sound_folder("rovis_voice.wav")
         native.require_core().write_wav(sound_path, voice[0], voice[1])
-    elif settings.audio_source == "FILE":
-        sound_path = bpy.path.abspath(settings.audio_file)
-    if sound_path is not None:
         stage.add_guide_sound(scene, sound_path, frame_start, name=VOICE_STRIP)
+    elif settings.audio_source == "FILE":  # the actor's recording stays where it is, linked
+        stage.add_guide_sound(scene, bpy.path.abspath(settings.audio_file), frame_start, name=VOICE_STRIP, pack=False)
     markers = 0 if settings.audio_source == "MARKERS" else place_markers(scene, timing, frame_start, fps)
     settings.timing_json = timing.to_json()
     settings.timing_text = text

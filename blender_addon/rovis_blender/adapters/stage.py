@@ -92,16 +92,18 @@ def set_render(scene, path, quality="workbench"):
     render.filepath = path
 
 
-def add_guide_sound(scene, path, frame_start, name="RoVis guide"):
-    """Puts `path` (a WAV) in the sequencer from `frame_start`, packed into the .blend, replacing
-    RoVis's earlier guide strip; the user's strips stay."""
+def add_guide_sound(scene, path, frame_start, name="RoVis guide", pack=True):
+    """Puts `path` (a WAV) in the sequencer from `frame_start`, packed into the .blend (a user's
+    own recording stays linked: pack=False), replacing RoVis's earlier strip of that name; the
+    user's strips stay."""
     editor = scene.sequence_editor or scene.sequence_editor_create()
     strips = editor.strips if hasattr(editor, "strips") else editor.sequences  # 5.x renamed them
     old = strips.get(name)
     if old is not None:
         strips.remove(old)
     strip = strips.new_sound(name, path, channel=1, frame_start=int(frame_start))
-    strip.sound.pack()
+    if pack:
+        strip.sound.pack()
     return strip
 
 
