@@ -113,7 +113,8 @@ void declare_speech(py::module_& m) {
       "read_timing",
       [](const std::string& path, const std::string& text) {
         Utterance u = phonemize(text);
-        Alignment a = timing_from_labels(u, read_labels(path), read_label_phones(path));
+        const LabelTiers labels = read_label_file(path);
+        Alignment a = timing_from_labels(u, labels.words, labels.phones);
         return timing_of(text, std::move(u), std::move(a));
       },
       py::arg("path"), py::arg("text"),

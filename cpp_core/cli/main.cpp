@@ -129,7 +129,8 @@ int tracks_command(int argc, char** argv) {
   if (timing.empty()) {
     t = rovis::animate(u, settings);
   } else {  // word or phrase times from a label file: the engine stretches to fit them
-    const rovis::Alignment a = rovis::timing_from_labels(u, rovis::read_labels(timing), rovis::read_label_phones(timing));
+    const rovis::LabelTiers labels = rovis::read_label_file(timing);
+    const rovis::Alignment a = rovis::timing_from_labels(u, labels.words, labels.phones);
     for (const rovis::Diagnostic& d : a.diagnostics) std::fprintf(stderr, "rovis: warning: %s\n", d.message.c_str());
     t = rovis::animate(u, a.times.phonemes, settings);
   }

@@ -242,16 +242,18 @@ TEST(Labels, ReadsAudacityTextGridSubtitlesAndAlignments) {
       "        intervals [3]:\n            xmin = 0.6\n            xmax = 1.2\n            text = \"ziua\"\n"
       "    item [2]:\n        class = \"IntervalTier\"\n        name = \"phones\"\n        xmin = 0\n        xmax = 1.2\n"
       "        intervals: size = 1\n        intervals [1]:\n            xmin = 0\n            xmax = 1.2\n            text = \"b\"\n";
-  const auto grid = read_textgrid_words(long_grid, "voice.TextGrid");
+  const LabelTiers tiers = read_textgrid(long_grid, "voice.TextGrid");
+  const auto& grid = tiers.words;
   ASSERT_EQ(grid.size(), 3u);
+  ASSERT_EQ(tiers.phones.size(), 1u) << "the phones tier comes with the words";
   EXPECT_EQ(grid[1].text, "bună");
   EXPECT_DOUBLE_EQ(grid[2].start.count(), 0.6);
   // Praat's short format holds the same values without names.
   const std::string short_grid = "File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n\n0\n1.2\n<exists>\n1\n\"IntervalTier\"\n\"words\"\n0\n1.2\n2\n0.2\n0.6\n\"bună\"\n0.6\n1.2\n\"zi\"\"ua\"\n";
-  const auto short_labels = read_textgrid_words(short_grid, "short.TextGrid");
+  const auto short_labels = read_textgrid(short_grid, "short.TextGrid").words;
   ASSERT_EQ(short_labels.size(), 2u);
   EXPECT_EQ(short_labels[1].text, "zi\"ua") << "a doubled quote is one quote";
-  EXPECT_THROW(read_textgrid_words("File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n0\n", "cut.TextGrid"), DataError);
+  EXPECT_THROW(read_textgrid("File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n0\n", "cut.TextGrid"), DataError);
 
   const auto srt = read_subtitles("1\n00:00:01,000 --> 00:00:02,500\n<i>Bună ziua,</i>\ncopii!\n\n2\n00:00:03,000 --> 00:00:04,000\nLa revedere.\n", "film.srt");
   ASSERT_EQ(srt.size(), 2u);
@@ -269,7 +271,7 @@ TEST(Labels, ReadsAudacityTextGridSubtitlesAndAlignments) {
     EXPECT_EQ(e.line(), 2u);
     EXPECT_EQ(e.file(), "voice.txt");
   }
-  EXPECT_THROW(read_labels(scratch("voice.xyz")), Error);
+  EXPECT_THROW(read_label_file(scratch("voice.xyz")), Error);
 }
 
 TEST(Labels, WordAndPhraseTimesFitTheUtterance) {

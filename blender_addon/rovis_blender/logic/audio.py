@@ -9,7 +9,6 @@ SOURCES = (
     ("LABELS", "Label file", "Word or phrase times from Audacity labels, a Praat TextGrid, SRT or VTT subtitles"),
     ("MARKERS", "Timeline markers", "Word times from the timeline's markers, each named by its word"),
 )
-MARKER_PREFIX = ""  # markers carry the bare word, as an animator would name them
 
 
 def marker_labels(markers, frame_start, fps):

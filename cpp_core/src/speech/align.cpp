@@ -136,9 +136,10 @@ Alignment align_recording(const Utterance& u, const Sound& recording, const Alig
   out.word_confidence.assign(words, 0.0);
   for (std::size_t w = 0; w < words; ++w) {
     const auto first = static_cast<std::uint32_t>(tts.times.word_start[w].count() / kHop), last = static_cast<std::uint32_t>(tts.times.word_end[w].count() / kHop);
-    double sum = 0.0, count = 0.0;
-    for (std::size_t k = 0; k < path.a.size(); ++k)
-      if (path.a[k] >= first && path.a[k] <= last) sum += path.cost[k], count += 1.0;
+    // path.a only grows: the word's steps are one run of it.
+    const auto from = std::lower_bound(path.a.begin(), path.a.end(), first), to = std::upper_bound(from, path.a.end(), last);
+    const auto begin = path.cost.begin() + (from - path.a.begin()), stop = path.cost.begin() + (to - path.a.begin());
+    const double sum = std::accumulate(begin, stop, 0.0), count = static_cast<double>(stop - begin);
     double c = count > 0.0 ? std::exp(-1.5 * std::max(0.0, sum / count / median - 1.0)) : 0.0;
     // A word squeezed or stretched far beyond the recording's pace is suspect.
     const double own = (end[w] - start[w]).count() / std::max(1e-3, (tts.times.word_end[w] - tts.times.word_start[w]).count()) / ratio;

@@ -186,20 +186,21 @@ const std::vector<Label>* tier_named(const std::vector<std::pair<std::string, st
 }
 }  // namespace
 
-std::vector<Label> read_textgrid_words(std::string_view content, std::string_view name) {
+LabelTiers read_textgrid(std::string_view content, std::string_view name) {
   const auto tiers = textgrid_tiers(content, name);
-  if (const auto* words = tier_named(tiers, {"words", "word", "cuvinte"})) return *words;
-  for (const auto& [tier, labels] : tiers)
-    if (!tier.empty()) return labels;  // the first interval tier
-  return {};
+  LabelTiers out;
+  if (const auto* words = tier_named(tiers, {"words", "word", "cuvinte"})) {
+    out.words = *words;
+  } else {
+    for (const auto& [tier, labels] : tiers)
+      if (!tier.empty()) {  // the first interval tier
+        out.words = labels;
+        break;
+      }
+  }
+  if (const auto* phones = tier_named(tiers, {"phones", "phone", "foneme"})) out.phones = *phones;
+  return out;
 }
-
-std::vector<Label> read_textgrid_phones(std::string_view content, std::string_view name) {
-  const auto tiers = textgrid_tiers(content, name);
-  const auto* phones = tier_named(tiers, {"phones", "phone", "foneme"});
-  return phones != nullptr ? *phones : std::vector<Label>{};
-}
-
 
 std::vector<Label> read_subtitles(std::string_view content, std::string_view name) {
   std::vector<Label> labels;
@@ -244,22 +245,17 @@ std::string file_content(const std::filesystem::path& path) {
 }
 }  // namespace
 
-std::vector<Label> read_labels(const std::filesystem::path& path) {
-  const std::string extension = lower_extension(path);
+LabelTiers read_label_file(const std::filesystem::path& path) {
+  const std::string extension = lower_extension(path), name = path.filename().string();
   using Reader = std::vector<Label> (*)(std::string_view, std::string_view);
   Reader read = extension == ".txt" || extension == ".labels" ? read_audacity_labels
-                : extension == ".textgrid"                     ? read_textgrid_words
                 : extension == ".srt" || extension == ".vtt"   ? read_subtitles
                 : extension == ".json"                         ? read_alignment_json
                                                                : nullptr;
-  if (read == nullptr)
+  if (read == nullptr && extension != ".textgrid")
     throw Error("unknown label format " + path.string() + ": use Audacity labels (.txt), a Praat TextGrid, subtitles (.srt, .vtt) or RoVis's alignment (.json)");
-  return read(file_content(path), path.filename().string());
-}
-
-std::vector<Label> read_label_phones(const std::filesystem::path& path) {
-  if (lower_extension(path) != ".textgrid") return {};
-  return read_textgrid_phones(file_content(path), path.filename().string());
+  const std::string content = file_content(path);
+  return read == nullptr ? read_textgrid(content, name) : LabelTiers{read(content, name), {}};
 }
 
 Alignment timing_from_labels(const Utterance& u, const std::vector<Label>& given, const std::vector<Label>& phones) {
@@ -372,12 +368,12 @@ Alignment timing_from_labels(const Utterance& u, const std::vector<Label>& given
     std::vector<SpokenPhoneme> spoken;
     for (const Label& l : phones) {
       if (is_silence_label(l.text) || l.end <= l.start) continue;
+      // The word the phone's middle falls in: the words are in order, so the last to start before it.
       const Seconds middle = (l.start + l.end) / 2.0;
-      for (std::uint32_t w = 0; w < n; ++w)
-        if (timed[w] && middle >= out.times.word_start[w] && middle < out.times.word_end[w]) {
-          spoken.push_back({std::string(trimmed(l.text)), l.start, l.end, w});
-          break;
-        }
+      const auto after = std::upper_bound(out.times.word_start.begin(), out.times.word_start.end(), middle);
+      if (after == out.times.word_start.begin()) continue;
+      const auto w = static_cast<std::uint32_t>(after - out.times.word_start.begin() - 1);
+      if (timed[w] && middle < out.times.word_end[w]) spoken.push_back({std::string(trimmed(l.text)), l.start, l.end, w});
     }
     const SpeechTimes fine = match_phonemes(u, spoken, out.duration);
     std::vector<bool> has_phones(n, false);

@@ -83,8 +83,13 @@ void write_wav(const std::filesystem::path& path, const Sound& sound) {
     if (!file) throw Error("cannot write " + path.string() + ": " + sf_strerror(nullptr));
     sf_command(file.get(), SFC_SET_CLIPPING, nullptr, SF_TRUE);
     const auto count = static_cast<sf_count_t>(sound.samples.size());
-    if (sf_writef_float(file.get(), sound.samples.data(), count) != count)
-      throw Error("cannot write " + path.string() + ": " + sf_strerror(file.get()));
+    if (sf_writef_float(file.get(), sound.samples.data(), count) != count) {
+      const std::string reason = sf_strerror(file.get());
+      file.reset();
+      std::error_code ignored;
+      std::filesystem::remove(partial, ignored);  // a full disk leaves no half-written file behind
+      throw Error("cannot write " + path.string() + ": " + reason);
+    }
   }
   std::filesystem::rename(partial, path);
 }

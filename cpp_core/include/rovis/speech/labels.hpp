@@ -20,18 +20,22 @@ struct Label {
   std::string text;
 };
 
+// A file's word (or phrase) labels, and its phone labels where it has them (a TextGrid's).
+struct LabelTiers {
+  std::vector<Label> words, phones;
+};
+
 // Parsers. `name` is the file's name for errors: rovis::DataError names it and the line.
 std::vector<Label> read_audacity_labels(std::string_view content, std::string_view name);
-std::vector<Label> read_textgrid_words(std::string_view content, std::string_view name);   // tier "words", else the first interval tier
-std::vector<Label> read_textgrid_phones(std::string_view content, std::string_view name);  // tier "phones", else none
-std::vector<Label> read_subtitles(std::string_view content, std::string_view name);        // SRT or WebVTT
-std::vector<Label> read_alignment_json(std::string_view content, std::string_view name);   // rovis.alignment (docs/audio.md)
+// Tier "words", else the first interval tier; and tier "phones", else none.
+LabelTiers read_textgrid(std::string_view content, std::string_view name);
+std::vector<Label> read_subtitles(std::string_view content, std::string_view name);       // SRT or WebVTT
+std::vector<Label> read_alignment_json(std::string_view content, std::string_view name);  // rovis.alignment (docs/audio.md)
 
-// The file's labels, by its extension (.txt Audacity, .TextGrid, .srt, .vtt, .json). Throws
-// rovis::Error for an unreadable file or an unknown extension, DataError for bad content.
-std::vector<Label> read_labels(const std::filesystem::path& path);
-// A TextGrid's phone tier (empty for other files and for TextGrids without one).
-std::vector<Label> read_label_phones(const std::filesystem::path& path);
+// The file's labels, by its extension (.txt Audacity, .TextGrid, .srt, .vtt, .json), read once.
+// Throws rovis::Error for an unknown extension (before opening the file) or an unreadable
+// file, DataError for bad content.
+LabelTiers read_label_file(const std::filesystem::path& path);
 
 // The labels fitted to the utterance: label words are matched to the utterance's words in order
 // (so a missing or extra word costs only itself); the words of a label share its time, and a
