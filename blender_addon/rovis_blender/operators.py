@@ -93,10 +93,14 @@ class ROVIS_OT_generate(ActiveObjectOperator, bpy.types.Operator):
             return {"CANCELLED"}
         for warning in result["diagnostics"]:
             self.report({"WARNING"}, warning)
-        if result["skipped"]:
-            self.report({"WARNING"}, "skipped shape keys the rig lacks: " + ", ".join(result["skipped"]))
-        self.report({"INFO"}, f"RoVis: {result['keys']} keys on {result['curves']} shape keys, "
-                              f"frames {result['frame_start']}-{result['frame_end']:.0f}")
+        keys = [s for s in result["skipped"] if not s.startswith(("emotion.", "eyes.", "tongue", "brows.", "mouth."))]
+        if keys:
+            self.report({"WARNING"}, "skipped shape keys the rig lacks: " + ", ".join(keys))
+        if result["overrides"]:
+            self.report({"INFO"}, "your keys override RoVis's on: " + "; ".join(result["overrides"]))
+        self.report({"INFO"}, f"RoVis: {result['keys']} keys on {result['curves']} shape keys of "
+                              f"{', '.join(result['meshes'])}, frames {result['frame_start']}-{result['frame_end']:.0f}; "
+                              f"preset {result['reason']}")
         return {"FINISHED"}
 
 
@@ -166,7 +170,8 @@ class ROVIS_OT_clear(ActiveObjectOperator, bpy.types.Operator):
     def execute(self, context):
         from .adapters import generate
 
-        generate.clear(context.active_object)
+        cleared = generate.clear(context.active_object)
+        self.report({"INFO"}, f"RoVis: cleared {', '.join(cleared) or 'nothing'}")
         return {"FINISHED"}
 
 
@@ -239,7 +244,7 @@ class RoVisExport:
 
     @classmethod
     def poll(cls, context):
-        return context.active_object is not None and context.active_object.type == "MESH"
+        return context.active_object is not None and context.active_object.type in ("MESH", "ARMATURE")
 
     def execute(self, context):
         from .adapters import export

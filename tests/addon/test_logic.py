@@ -63,28 +63,132 @@ def test_every_material_slot_of_the_head_has_a_look():
 
 def test_presets_are_detected_from_the_rigs_key_names():
     presets = logic.mapping.load_presets()
-    assert set(presets) >= {"bundled_head", "arkit", "oculus", "vrm", "preston_blair"}
-    detect = logic.mapping.detect_preset
-    assert detect({"Head": ["viseme.a", "viseme.p_b_m", "eyes.blink"]}, presets) == "bundled_head"
-    assert detect({"Face": ["jawOpen", "mouthFunnel", "mouthPucker", "eyeBlinkLeft"]}, presets) == "arkit"
-    assert detect({"Wolf3D_Head": ["viseme_sil", "viseme_PP", "viseme_aa"]}, presets) == "oculus"
-    assert detect({"Face": ["aa", "ih", "ou", "blink", "happy"]}, presets) == "vrm"
-    assert detect({"Mouth": ["A", "B", "C", "D", "X"]}, presets) == "preston_blair"
-    assert detect({"Cube": ["Key 1"]}, presets) is None
+    assert set(presets) >= {"bundled_head", "arkit", "oculus", "vrm", "vroid", "preston_blair"}
+
+    def detect(rig):
+        return logic.mapping.detect_preset(rig, presets).preset
+
+    assert detect({"Head": ["viseme.a", "viseme.p_b_m", "eyes.blink"]}) == "bundled_head"
+    assert detect({"Face": ["jawOpen", "mouthFunnel", "mouthPucker", "eyeBlinkLeft"]}) == "arkit"
+    assert detect({"Wolf3D_Head": ["viseme_sil", "viseme_PP", "viseme_aa"]}) == "oculus"
+    assert detect({"Face": ["aa", "ih", "ou", "blink", "happy"]}) == "vrm"
+    assert detect({"Face": ["Fcl_MTH_A", "Fcl_MTH_I", "Fcl_MTH_U", "Fcl_EYE_Close", "Fcl_ALL_Joy"]}) == "vroid"
+    assert detect({"Mouth": ["A", "B", "C", "D", "X"]}) == "preston_blair"
+    assert detect({"Cube": ["Key 1"]}) is None
 
 
-def test_every_preset_names_only_real_channels():
-    channels = set(rovis.animate("mama").channels)
-    for preset in logic.mapping.load_presets().values():
-        assert set(preset.channels) <= channels, preset.id
-        assert all(0.0 < w <= 1.0 for targets in preset.channels.values() for w in targets.values()), preset.id
+ARKIT_AND_OCULUS = ["jawOpen", "mouthFunnel", "mouthPucker", "mouthClose", "eyeBlinkLeft", "eyeBlinkRight",
+                    "viseme_sil", "viseme_PP", "viseme_FF", "viseme_aa", "viseme_O", "viseme_U", "viseme_kk"]
+
+
+def test_detection_counts_only_keys_that_move_and_prefers_the_wider_mouth():
+    """A VRoid export carried ARKit names whose jawOpen moves nothing: Oculus must win, and say why."""
+    presets = logic.mapping.load_presets()
+    names = {"Face": ARKIT_AND_OCULUS}
+    dead = {("Face", k): 0.0 for k in ("jawOpen", "mouthFunnel", "mouthPucker", "mouthClose")}
+    moving = {("Face", k): 0.01 for k in ARKIT_AND_OCULUS if ("Face", k) not in dead}
+    found = logic.mapping.detect_preset(logic.mapping.RigKeys(names, {**dead, **moving}), presets)
+    assert found.preset == "oculus", found.reason
+    assert found.candidates["arkit"]["moving"] == 2 and found.candidates["arkit"]["names"] == 6
+    assert "/a/ opens the mouth 10.0 mm" in found.reason and "ARKit 52 0.0 mm" in found.reason
+    # Both move: the one whose /a/ opens the mouth more (weights x how far each key moves).
+    wide = {**moving, **{k: 0.03 for k in dead}}
+    assert logic.mapping.detect_preset(logic.mapping.RigKeys(names, wide), presets).preset == "arkit"
+    # Names alone, none moving: nothing fits, and the reason says so.
+    still = logic.mapping.detect_preset(logic.mapping.RigKeys({"Face": ["jawOpen", "mouthFunnel"]},
+                                                              {("Face", "jawOpen"): 0.0, ("Face", "mouthFunnel"): 0.0}), presets)
+    assert still.preset is None and "move nothing" in still.reason
+
+
+def test_mouth_opening_sums_the_offsets_of_a_presets_a():
+    presets = logic.mapping.load_presets()
+    offsets = {"viseme_aa": np.array([[0, 0, -0.008], [0, 0, 0]]), "jawOpen": np.array([[0, 0, 0.0], [0, 0, -0.02]])}
+    rig = logic.mapping.RigKeys({"Face": list(offsets)}, {("Face", k): 0.02 for k in offsets},
+                                lambda obj, key: offsets[key])
+    assert logic.mapping.mouth_opening(presets["oculus"], rig) == pytest.approx(0.008)
+    assert logic.mapping.mouth_opening(presets["arkit"], rig) == pytest.approx(0.7 * 0.02)
+
+
+def test_a_key_that_moves_nothing_is_never_a_match():
+    presets = logic.mapping.load_presets()
+    channels = rovis.animate("mama").channels
+    rig = logic.mapping.RigKeys({"Face": ["viseme_aa", "viseme_PP"]}, {("Face", "viseme_aa"): 0.0})
+    with pytest.raises(logic.mapping.MappingError, match="its shape keys viseme_aa move no vertex"):
+        logic.mapping.resolve(presets["oculus"], channels, rig)
+    mapping = logic.mapping.resolve(presets["oculus"], channels, rig, on_missing="skip")
+    assert "viseme.a" not in mapping.targets and "viseme_aa" in mapping.skipped
+    assert any("viseme_aa moves no vertex" in d for d in mapping.diagnostics)
+
+
+def test_every_unmapped_channel_group_the_text_uses_is_reported():
+    """An Oculus-only rig has no smile and no blink: <vesel> and the blinks must not vanish silently."""
+    presets = logic.mapping.load_presets()
+    tracks = rovis.animate("<vesel> Bună ziua! <vesel> Ce faci?")
+    rig = {"Wolf3D_Head": ["viseme_sil", "viseme_PP", "viseme_FF", "viseme_TH", "viseme_DD", "viseme_kk", "viseme_CH",
+                           "viseme_SS", "viseme_nn", "viseme_RR", "viseme_aa", "viseme_E", "viseme_I", "viseme_O", "viseme_U"]}
+    active = logic.keyplan.active_channels(tracks)
+    assert {"emotion.vesel", "eyes.blink", "brows.raise", "tongue.dental"} <= set(active)
+    mapping = logic.mapping.resolve(presets["oculus"], tracks.channels, rig, active=active)
+    assert {"emotion.vesel", "eyes.blink", "tongue", "brows.raise"} <= set(mapping.skipped)
+    text = "\n".join(mapping.diagnostics)
+    assert "<vesel>: no shape key of this character shows emotion.vesel" in text
+    assert "eyes.blink: no shape key of this character shows it; the character will not blink" in text
+    assert "the tongue will not move" in text
+    assert "emotion.trist" not in mapping.skipped, "an emotion the text does not use is not reported"
+
+
+def test_a_misspelt_channel_or_key_in_the_mapping_table_names_the_nearest():
+    channels = rovis.animate("mama").channels
+    rig = {"Face": ["jawOpen", "mouthClose"]}
+    with pytest.raises(logic.mapping.MappingError, match="row 2: 'viseme.aa' is not a RoVis channel; did you mean 'viseme.a'"):
+        logic.mapping.custom_preset([("viseme.a", "jawOpen", 1.0), ("viseme.aa", "jawOpen", 1.0)], channels, rig)
+    with pytest.raises(logic.mapping.MappingError, match="row 1: no mesh of this character has a shape key 'jawopen'; did you mean 'jawOpen'"):
+        logic.mapping.custom_preset([("viseme.a", "jawopen", 1.0)], channels, rig)
+    assert logic.mapping.custom_preset([("viseme.a", "jawOpen", 1.0)], channels, rig).channels == {"viseme.a": {"jawOpen": 1.0}}
+
+
+def test_arkit_closes_the_lips_no_further_than_the_jaw_is_open():
+    """ARKit's mouthClose is sculpted on top of jawOpen: alone it pushes the lower lip through the
+    upper one. Its value is the closure times jawOpen as RoVis plays it."""
+    tracks = rovis.animate("Mama, o bombă!")
+    presets = logic.mapping.load_presets()
+    rig = {"Face": ["jawOpen", "mouthClose", "mouthPressLeft", "mouthPressRight", "mouthLowerDownLeft", "mouthLowerDownRight"]}
+    mapping = logic.mapping.resolve(presets["arkit"], tracks.channels, rig, on_missing="skip")
+    plans = {p.key: p for p in logic.keyplan.plan_curves(tracks, mapping, logic.keyplan.Settings(fps=100, density="frames"))}
+    jaw, close = plans["jawOpen"].values, plans["mouthClose"].values
+    closure = tracks.sample(100.0)[:, tracks.channels.index("viseme.p_b_m")]
+    assert np.all(close <= jaw + 1e-9), "mouthClose never exceeds jawOpen"
+    assert np.allclose(close, closure[:len(close)] * jaw, atol=1e-6)
+    # While the lips are sealed, the keys that part them are held back by the closure.
+    lower = plans["mouthLowerDownLeft"].values
+    mix = np.clip(0.2 * tracks.sample(100.0)[:, tracks.channels.index("viseme.a")], 0, 1)[:len(lower)]
+    assert np.allclose(lower, mix * (1 - closure[:len(lower)]), atol=1e-6)
+
+
+def test_a_vrm_files_expressions_make_the_preset():
+    document = {"nodes": [{"name": "Face", "mesh": 0}], "meshes": [{"name": "Face", "extras": {"targetNames": ["Fcl_MTH_A", "Fcl_EYE_Close"]}}],
+                "extensions": {"VRMC_vrm": {"expressions": {"preset": {
+                    "aa": {"morphTargetBinds": [{"node": 0, "index": 0, "weight": 1.0}]},
+                    "blink": {"morphTargetBinds": [{"node": 0, "index": 1, "weight": 0.8}]}}}}}}
+    table = logic.mapping.vrm_expressions_from_gltf(document)
+    assert table == {"aa": [("Face", "Fcl_MTH_A", 1.0)], "blink": [("Face", "Fcl_EYE_Close", 0.8)]}
+    preset = logic.mapping.vrm_table_preset(logic.mapping.load_presets()["vrm"], table, "test.vrm")
+    assert preset.channels["viseme.a"] == {"Fcl_MTH_A": 1.0} and preset.channels["eyes.blink"] == {"Fcl_EYE_Close": 0.8}
+    assert preset.channels["viseme.schwa"] == {"Fcl_MTH_A": 0.5}
+    # VRM 0.x: binds name a mesh and weigh 0-100; presets a i u e o, joy...
+    old = {"meshes": [{"name": "Face", "primitives": [{"extras": {"targetNames": ["A", "Joy"]}}]}],
+           "extensions": {"VRM": {"blendShapeMaster": {"blendShapeGroups": [
+               {"presetName": "a", "binds": [{"mesh": 0, "index": 0, "weight": 100}]},
+               {"presetName": "joy", "binds": [{"mesh": 0, "index": 1, "weight": 50}]}]}}}}
+    assert logic.mapping.vrm_expressions_from_gltf(old) == {"aa": [("Face", "A", 1.0)], "happy": [("Face", "Joy", 0.5)]}
+    assert logic.mapping.vrm_expressions_from_gltf({"nodes": []}) == {}
 
 
 def test_missing_keys_are_listed_or_skipped():
     presets = logic.mapping.load_presets()
     channels = rovis.animate("mama").channels
     rig = {"Face": ["viseme_sil", "viseme_aa", "viseme_PP"]}
-    with pytest.raises(logic.mapping.MappingError, match="keys viseme_CH, viseme_DD, viseme_E, viseme_FF, viseme_I,") as error:
+    with pytest.raises(logic.mapping.MappingError, match="no shape keys viseme_CH, viseme_DD, viseme_E, viseme_FF, viseme_I,") as error:
         logic.mapping.resolve(presets["oculus"], channels, rig)
     assert "eyeBlinkLeft" not in str(error.value), "a rig without blink keys just does not blink"
     mapping = logic.mapping.resolve(presets["oculus"], channels, rig, on_missing="skip")
@@ -111,11 +215,11 @@ def test_key_plan_scales_single_channels_and_samples_mixes():
     jaw = plans["jawOpen"]
     assert jaw.interpolation == "LINEAR" and jaw.frames[0] == 10 and np.all(np.diff(jaw.frames) == 1)
     assert 0.0 <= jaw.values.min() and jaw.values.max() <= 1.0
-    # mouthClose takes viseme.p_b_m alone, weighted 0.6: its Bezier keys scaled.
-    close = plans["mouthClose"]
+    # mouthPressLeft takes viseme.p_b_m alone, weighted 0.4: its Bezier keys scaled.
+    press = plans["mouthPressLeft"]
     rows = tracks.keys()["viseme.p_b_m"]
-    assert close.interpolation == "BEZIER"
-    assert np.allclose(close.values, 0.6 * rows[:, 1]) and np.allclose(close.frames, 10 + 24 * rows[:, 0])
+    assert press.interpolation == "BEZIER"
+    assert np.allclose(press.values, 0.4 * rows[:, 1]) and np.allclose(press.frames, 10 + 24 * rows[:, 0])
     with pytest.raises(ValueError, match="density"):
         logic.keyplan.plan_curves(tracks, mapping, logic.keyplan.Settings(fps=24, density="sparse"))
 
@@ -146,8 +250,8 @@ def test_keys_that_mix_channels_are_fitted_sparse_within_the_tolerance():
     # The keyed curve against the mix, at 240 Hz.
     mix = np.zeros(int(tracks.duration * 240) + 1)
     samples = tracks.sample(240.0)
-    for channel, weight in mapping.target_keys()[("Face", "jawOpen")]:
-        mix += weight * samples[:, tracks.channels.index(channel)]
+    for term in mapping.target_keys()[("Face", "jawOpen")]:
+        mix += term.weight * samples[:, tracks.channels.index(term.channel)]
     mix = np.clip(mix, 0, 1)
     t = (jaw.frames - 1) / 24
     for i in range(0, len(mix) - 1, 3):

@@ -84,7 +84,7 @@ def run():
         bpy.ops.ed.undo_push(message="before Generate")
         if bpy.ops.rovis.generate() != {"FINISHED"}:
             raise RuntimeError("Generate from the panel's operator failed")
-        if f"RoVis: {head.name}" not in bpy.data.actions:
+        if not any(a.get("rovis") for a in bpy.data.actions):
             raise RuntimeError("Generate wrote no action")
         bpy.context.scene.frame_set(20)
         bpy.ops.view3d.view_selected()
@@ -108,7 +108,7 @@ def run():
                 raise RuntimeError("the screenshot is blank: the window did not draw")
             print("gui_smoke: warning: the screenshot is blank (Blender 5.x under Xvfb reads back black)")
         bpy.ops.ed.undo()
-        if "RoVis: RoVis Head" in bpy.data.actions:
+        if any(a.get("rovis") for a in bpy.data.actions):
             raise RuntimeError("undo did not take Generate back")
     if errors:
         raise RuntimeError("the panel failed to draw after Generate:\n" + errors[0])

@@ -93,10 +93,16 @@ def test_sparse_bezier_keys_stay_within_the_tolerance(head, api, core):
 
 
 def _rovis_fcurves(obj):
-    action = bpy.data.actions[f"RoVis: {obj.name}"]
-    if "fcurves" in action.bl_rna.properties:
-        return list(action.fcurves)
-    return [fc for layer in action.layers for strip in layer.strips for bag in strip.channelbags for fc in bag.fcurves]
+    return list(_animation().rovis_curves(obj).values())
+
+
+def _animation():
+    return importlib.import_module(os.environ["ROVIS_ADDON_MODULE"] + ".adapters.animation")
+
+
+def rovis_actions():
+    """RoVis's actions in the file, found by RoVis's mark (not by name)."""
+    return [a for a in bpy.data.actions if a.get("rovis")]
 
 
 def test_generate_on_an_arkit_rig_mixes_its_keys(api, core, evaluated):
@@ -109,12 +115,21 @@ def test_generate_on_an_arkit_rig_mixes_its_keys(api, core, evaluated):
     tracks = core.animate("Ce mai faci?")
     samples = tracks.sample(24.0)
     bpy.context.scene.frame_set(12)
-    weights = {}
-    for channel, targets in presets["arkit"].channels.items():
-        if channel in tracks.channels:
-            for key, w in targets.items():
-                weights[key] = weights.get(key, 0.0) + w * float(samples[11, tracks.channels.index(channel)])
+    arkit = presets["arkit"]
+    row = {c: float(samples[11, i]) for i, c in enumerate(tracks.channels)}
+    weights, products = {}, {}
+    for channel, targets in arkit.channels.items():
+        for key, target in targets.items():
+            if isinstance(target, dict):  # mouthClose: the closure times jawOpen as it plays
+                products[key] = (channel, target["weight"], target["times"])
+            else:
+                weights[key] = weights.get(key, 0.0) + target * row[channel]
     weights = {k: min(1.0, max(0.0, v)) for k, v in weights.items()}
+    closure = row[arkit.seal["channel"]]
+    for key in arkit.seal["keys"]:
+        weights[key] *= 1.0 - closure
+    for key, (channel, w, times) in products.items():
+        weights[key] = min(1.0, w * row[channel] * weights[times])
     assert np.abs(evaluated(obj) - equation_4(obj, weights)).max() < 1e-5
 
 
@@ -123,7 +138,7 @@ def test_a_rig_missing_keys_gets_an_error_that_lists_them_or_a_skip(api):
     obj = arkit_mesh([k for k in ARKIT_KEYS if k not in ("mouthPucker", "mouthFunnel")])
     with pytest.raises(ValueError, match="mouthFunnel, mouthPucker"):
         api.generate(obj, "Bună ziua!", preset="arkit")
-    assert "RoVis: " + obj.name not in bpy.data.actions, "nothing half-written"
+    assert not rovis_actions(), "nothing half-written"
     summary = api.generate(obj, "Bună ziua!", preset="arkit", on_missing="skip")
     assert summary["skipped"] == ["mouthFunnel", "mouthPucker"]
 
@@ -143,17 +158,19 @@ def test_the_users_animation_survives_generate_twice(head, api):
     cube.keyframe_insert("location", frame=1)
     cube_action = cube.animation_data.action
     for _ in range(2):
-        api.generate(head, TEXT)
-    assert key.animation_data.action == user_action, "the user's action stays active"
-    assert "RoVis" in key.animation_data.nla_tracks, "RoVis plays beneath it"
+        summary = api.generate(head, TEXT)
+    assert summary["overrides"] == ["RoVis Head: viseme.a frames 7-7"]
+    assert user_action.name in bpy.data.actions and not user_action.get("rovis")
     assert cube.animation_data.action == cube_action
     bpy.context.scene.frame_set(9)
     assert key.key_blocks["user.smirk"].value == pytest.approx(0.6)
     bpy.context.scene.frame_set(7)
     assert key.key_blocks["viseme.a"].value == pytest.approx(0.3), "the hand key wins over RoVis's"
     api.clear(head)
-    assert key.animation_data.action == user_action and "RoVis" not in key.animation_data.nla_tracks
-    assert f"RoVis: {head.name}" not in bpy.data.actions
+    assert key.animation_data.action == user_action, "Clear gives the user's action back as the active one"
+    assert not rovis_actions() and len(key.animation_data.nla_tracks) == 0
+    kept = _animation().curves(user_action)
+    assert [k.co[0] for k in kept["viseme.a"].keyframe_points] == [7.0] and "user.smirk" in kept, "the user's keys as they were"
 
 
 def test_generating_again_replaces_only_rovis_curves(head, api):
@@ -162,14 +179,14 @@ def test_generating_again_replaces_only_rovis_curves(head, api):
     second = api.generate(head, TEXT)
     assert len(_rovis_fcurves(head)) == count and first["keys"] == second["keys"]
     api.generate(head, "mama")
-    assert len(bpy.data.actions) == len({a.name for a in bpy.data.actions}), "no duplicate actions"
+    assert len(rovis_actions()) == len(api.head_parts(head)) - 1, "one action per animated part, no leftovers"
 
 
 def test_bad_text_cancels_with_the_position_and_writes_nothing(head, api):
     bpy.context.view_layer.objects.active = head
     with pytest.raises(RuntimeError, match="1:1"):
         bpy.ops.rovis.generate(text="<vesel ziua")
-    assert f"RoVis: {head.name}" not in bpy.data.actions
+    assert not rovis_actions()
     with pytest.raises(ValueError, match="1:1"):
         api.generate(head, "<vesel ziua")
 
@@ -179,9 +196,9 @@ def test_the_operator_generates_with_undo_support(head):
     bpy.context.view_layer.objects.active = head
     assert "UNDO" in bpy.types.ROVIS_OT_generate.bl_options
     assert bpy.ops.rovis.generate(text="Bună ziua!") == {"FINISHED"}
-    assert f"RoVis: {head.name}" in bpy.data.actions
+    assert rovis_actions()
     assert bpy.ops.rovis.clear() == {"FINISHED"}
-    assert f"RoVis: {head.name}" not in bpy.data.actions
+    assert not rovis_actions()
 
 
 def test_save_reload_and_generate_again(head, api, tmp_path):
@@ -192,7 +209,7 @@ def test_save_reload_and_generate_again(head, api, tmp_path):
     reloaded = bpy.data.objects["RoVis Head"]
     summary = api.generate(reloaded, "Ce mai faci?")
     assert summary["keys"] > 0
-    assert len([a for a in bpy.data.actions if a.name.startswith("RoVis: RoVis Head")]) == len(api.head_parts(reloaded)) - 1
+    assert len(rovis_actions()) == len(api.head_parts(reloaded)) - 1
 
 
 def test_hidden_text_is_never_shown_not_even_in_an_error(head):

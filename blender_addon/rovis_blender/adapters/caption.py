@@ -37,6 +37,18 @@ def _material():
     return material
 
 
+def under_the_face(face):
+    """(location, text size) for a caption just below the chin and in front of the face, from the
+    face mesh's world bounds: a character's origin is often at its feet, 1.6 m lower."""
+    from mathutils import Vector
+
+    corners = [face.matrix_world @ Vector(corner) for corner in face.bound_box]
+    low, high = [min(c[i] for c in corners) for i in range(3)], [max(c[i] for c in corners) for i in range(3)]
+    width, height = high[0] - low[0], high[2] - low[2]
+    location = Vector(((low[0] + high[0]) / 2, low[1] - 0.05 * width, low[2] - 0.12 * height))
+    return location, max(0.005, 0.18 * width)
+
+
 def set_caption(scene, entries, frame_start, fps, display="OVERLAY", anchor=None):
     """Stores the caption timeline on the scene; as an OBJECT it also makes sure the text
     object exists."""
@@ -56,7 +68,7 @@ def set_caption(scene, entries, frame_start, fps, display="OVERLAY", anchor=None
             obj.data.materials.append(_material())
             obj.rotation_euler = (1.5708, 0.0, 0.0)  # upright, facing the front view
             if anchor is not None:
-                obj.location = anchor.matrix_world.translation + type(anchor.location)((0.0, -0.14, -0.19))
+                obj.location, obj.data.size = under_the_face(anchor)
         if obj.name not in scene.collection.all_objects:
             scene.collection.objects.link(obj)
     update(scene)

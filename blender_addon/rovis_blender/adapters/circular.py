@@ -104,7 +104,7 @@ def bake_frames_copy(obj, frame_start=None, frame_end=None, suffix=" circular"):
     original is not touched. Returns the copy of `obj`."""
     scene = bpy.context.scene
     frames = _frames(scene, frame_start, frame_end)
-    parts = exported_objects(obj)
+    parts = [o for o in exported_objects(obj) if o.type == "MESH"]
     copies = {}
     for part in parts:
         mesh = part.data.copy()

@@ -1,10 +1,11 @@
-"""glTF and FBX export of a RoVis character: its visible parts with their shape keys and their
-animation. Blender's exporters ignore a shape key's vertex-group mask, so the emotion masks are
+"""glTF and FBX export of a RoVis character: every visible mesh of it with its skin and skeleton,
+its shape keys, RoVis's animation and the user's armature animation. Blender's exporters ignore a shape key's vertex-group mask, so the emotion masks are
 baked into the keys for the export and put back after it: the exported targets are what
 Blender shows. A file is written next to its destination and moved there only when complete."""
 import contextlib
 import math
 import os
+import shutil
 import tempfile
 import time
 
@@ -12,14 +13,18 @@ import bpy
 import numpy as np
 
 from ..logic import gltf
-from . import animation
-from .head import head_parts
+from . import animation, character
 from .vertex_groups import group_weights
 
 
 def exported_objects(obj):
-    """`obj` and its mesh children that render (the hidden cut-away section stays out)."""
-    return [o for o in head_parts(obj) if o.type == "MESH" and not o.hide_render]
+    """The meshes and armatures of `obj`'s character that render (the bundled head's hidden
+    cut-away section stays out), `obj`'s own first."""
+    return [o for o in character.character_objects(obj) if o.type in ("MESH", "ARMATURE") and not o.hide_render]
+
+
+def _meshes(objects):
+    return [o for o in objects if o.type == "MESH"]
 
 
 def key_coordinates(block):
@@ -117,84 +122,164 @@ def _require_exporter(operator, module):
         raise RuntimeError(f"Blender's exporter {module} is not available")
 
 
+@contextlib.contextmanager
+def shape_key_animation_hidden(objects):
+    """Inside, the meshes' shape keys play nothing (no active action, NLA tracks muted), so that
+    Blender's exporter writes the meshes and the skeleton's animation but no weights; RoVis adds
+    the weights itself, sampled as they play. Afterwards all is as it was."""
+    saved = []
+    try:
+        for obj in _meshes(objects):
+            key = obj.data.shape_keys
+            data = key.animation_data if key is not None else None
+            if data is None:
+                continue
+            slot = getattr(data, "action_slot", None)
+            saved.append((data, data.action, slot, [(t, t.mute) for t in data.nla_tracks]))
+            data.action = None
+            for track in data.nla_tracks:
+                track.mute = True
+        yield
+    finally:
+        for data, action, slot, tracks in reversed(saved):
+            data.action = action
+            if slot is not None and action is not None:
+                data.action_slot = slot
+            for track, mute in tracks:
+                track.mute = mute
+
+
+def _objects_animate(objects):
+    """True when an object itself (an armature's pose, a transform) has animation."""
+    return any(o.animation_data is not None and (o.animation_data.action is not None or len(o.animation_data.nla_tracks))
+               for o in objects)
+
+
 def _export(obj, path, write, atomic=True):
-    if obj is None or obj.type != "MESH":
-        raise ValueError("export needs a mesh object with shape keys (the RoVis head or a rig)")
+    objects = _checked_objects(obj)
     started = time.perf_counter()
-    objects = exported_objects(obj)
-    with masks_baked(objects), only_selected(objects):
+    with masks_baked(_meshes(objects)), only_selected(objects):
         if atomic:
             path = _write_atomically(path, write)
         else:
             path = os.path.abspath(path)
             os.makedirs(os.path.dirname(path), exist_ok=True)
             write(path)
-    return _summary(path, objects, started)
+    return _summary(path, _meshes(objects), started)
 
 
-def export_gltf(obj, path, *, animation_name="RoVis", morph_normals=True, animations=True):
-    """Writes `obj` and its visible parts as glTF: `.glb` (binary) or `.gltf` (JSON + .bin),
-    with morph targets and one animation of their `weights`, sampled at every frame. Its times
-    are Blender's frames / fps (frame 1 is 1/fps). When only shape keys animate, the weights are
-    sampled from their F-curves (the user's action where it keys a shape key, else RoVis's);
-    otherwise Blender's exporter samples the whole scene. Returns a summary dict."""
-    _require_exporter("EXPORT_SCENE_OT_gltf", "io_scene_gltf2")
-    binary = not path.lower().endswith(".gltf")
-    options = dict(export_format="GLB" if binary else "GLTF_SEPARATE", use_selection=True,
-                   export_morph=True, export_morph_normal=morph_normals, export_animations=animations,
-                   export_force_sampling=True, export_optimize_animation_size=True)
+def _checked_objects(obj):
+    if obj is None or obj.type not in ("MESH", "ARMATURE"):
+        raise ValueError("export needs a part of a character: a mesh with shape keys (the RoVis head or a rig) or its armature")
+    objects = exported_objects(obj)
+    if not any(o.type == "MESH" and o.data.shape_keys is not None for o in objects):
+        raise ValueError(f"'{obj.name}' and its character have no mesh with shape keys to export")
+    return objects
+
+
+def _gltf_options(morph_normals, animations, animation_name):
+    options = dict(export_format="GLB", use_selection=True, export_morph=True, export_morph_normal=morph_normals,
+                   export_animations=animations, export_force_sampling=True, export_optimize_animation_size=True,
+                   export_skins=True)
     if "export_animation_mode" in bpy.ops.export_scene.gltf.get_rna_type().properties:  # 4.x, 5.x
         options.update(export_animation_mode="ACTIVE_ACTIONS", export_nla_strips_merged_animation_name=animation_name)
     else:  # 3.x: the active actions merged into one animation
         options.update(export_nla_strips=False, export_nla_strips_merged_animation_name=animation_name)
-    if animations and binary and _only_shape_keys_animate(obj):
-        # Blender's exporter samples the animation by setting every frame (5-7 s a minute on
-        # 3.4): meshes alone, then the weights from the F-curves, is the same file in a fraction.
-        started = time.perf_counter()
-        exporter = ClipExporter(obj, morph_normals=morph_normals)
-        first, last = exporter.frame_range()
-        summary = exporter.write(path, animation_name, first, last)
-        summary["seconds"] = time.perf_counter() - started
-        return summary
-    # A .gltf names its .bin, which a temporary name would leave behind: that one is written in place.
-    return _export(obj, path, lambda target: bpy.ops.export_scene.gltf(filepath=target, **options), atomic=binary)
+    return options
 
 
-def _only_shape_keys_animate(obj):
-    """True when nothing but shape keys moves: no object, armature or modifier animation."""
-    return all(o.animation_data is None or (o.animation_data.action is None and not o.animation_data.nla_tracks)
-               for o in exported_objects(obj))
+def export_gltf(obj, path, *, animation_name="RoVis", morph_normals=True, animations=True, clips="merged"):
+    """Writes the character of `obj` (any part of it: a mesh, a sibling, the armature) as glTF,
+    `.glb` (binary) or `.gltf` (JSON + .bin beside it): every visible mesh with its skin and
+    skeleton and its morph targets, and one animation `animation_name` holding the weights of
+    every driven mesh, sampled at every frame as they play (the user's keys over RoVis's), plus
+    the skeleton's own animation: in the same clip (clips="merged", the default) or as a second
+    one ("separate"). Times are Blender's frames / fps (frame 1 is 1/fps). Returns a summary."""
+    _require_exporter("EXPORT_SCENE_OT_gltf", "io_scene_gltf2")
+    if clips not in gltf.CLIPS:
+        raise ValueError(f"clips must be one of {', '.join(gltf.CLIPS)}, not {clips!r}")
+    objects = _checked_objects(obj)
+    started = time.perf_counter()
+    skeleton = animations and _objects_animate(objects)
+    meshes = _meshes(objects)
+    with masks_baked(meshes), shape_key_animation_hidden(objects), only_selected(objects), \
+            tempfile.TemporaryDirectory() as folder:
+        template = os.path.join(folder, "character.glb")
+        bpy.ops.export_scene.gltf(filepath=template, **_gltf_options(morph_normals, skeleton, animation_name))
+        with open(template, "rb") as f:
+            document, binary = gltf.read_glb(f.read())
+    if animations:
+        ranges = [r for r in (animation.animated_range(o) for o in meshes if o.data.shape_keys is not None) if r]
+        if ranges:
+            first, last = math.floor(min(r[0] for r in ranges)), math.ceil(max(r[1] for r in ranges))
+            document, binary = _with_weights(document, binary, meshes, animation_name, first, last,
+                                             clips if document.get("animations") else None)
+    return _write_document(path, document, binary, meshes, started)
+
+
+def _with_weights(document, binary, meshes, name, frame_start, frame_end, clips):
+    scene = bpy.context.scene
+    frames = np.arange(int(frame_start), int(frame_end) + 1, dtype=np.float64)
+    nodes = {node.get("name"): i for i, node in enumerate(document["nodes"])}
+    targets = gltf.target_names(document)
+    weights = {}
+    for obj in meshes:
+        node = nodes.get(obj.name)
+        if node in targets and obj.data.shape_keys is not None:
+            weights[node] = animation.key_weights(obj, targets[node], frames)
+    if not weights:
+        return document, binary
+    return gltf.with_weights_animation(document, binary, name, frames * scene.render.fps_base / scene.render.fps,
+                                       weights, clips)
+
+
+def _write_document(path, document, binary, meshes, started):
+    if path.lower().endswith(".gltf"):
+        bin_path = os.path.splitext(os.path.abspath(path))[0] + ".bin"
+        with tempfile.TemporaryDirectory() as folder:
+            gltf_path, written_bin = gltf.write_gltf_separate(document, binary, os.path.join(folder, os.path.basename(path)))
+            _write_atomically(bin_path, lambda target: shutil.copyfile(written_bin, target))
+            path = _write_atomically(path, lambda target: shutil.copyfile(gltf_path, target))
+    else:
+        data = gltf.write_glb(document, binary)
+
+        def write(target):
+            with open(target, "wb") as f:
+                f.write(data)
+
+        path = _write_atomically(path, write)
+    summary = _summary(path, meshes, started)
+    summary["nodes"] = [n.get("name") for n in document.get("nodes", [])]
+    summary["animations"] = [a.get("name") for a in document.get("animations", [])]
+    return summary
 
 
 def export_fbx(obj, path):
-    """Writes `obj` and its visible parts as FBX with their shape-key animation baked at every
-    frame, for engines without glTF. Returns a summary dict."""
+    """Writes the character of `obj` (meshes and armature) as FBX with its animation baked at
+    every frame, for engines without glTF. Returns a summary dict."""
     _require_exporter("EXPORT_SCENE_OT_fbx", "io_scene_fbx")
-    options = dict(use_selection=True, object_types={"MESH"}, use_mesh_modifiers=False, bake_anim=True,
+    options = dict(use_selection=True, object_types={"MESH", "ARMATURE"}, use_mesh_modifiers=False, bake_anim=True,
                    bake_anim_use_all_actions=False, bake_anim_use_nla_strips=False, bake_anim_step=1.0,
                    bake_anim_simplify_factor=0.0, add_leaf_bones=False)
     return _export(obj, path, lambda temporary: bpy.ops.export_scene.fbx(filepath=temporary, **options))
 
 
 class ClipExporter:
-    """A character's meshes exported once, without animation; each .glb written from it is
-    those meshes plus one animation of the weights, sampled from the F-curves at every frame
-    with Blender's times (frame / fps). export_gltf writes one; rovis batch one per clip."""
+    """A character exported once without animation; each .glb written from it is that character
+    plus one animation of the weights, sampled at every frame as they play, with Blender's times
+    (frame / fps): rovis batch writes one per clip."""
 
     def __init__(self, obj, morph_normals=True):
         self.obj = obj
         with tempfile.TemporaryDirectory() as folder:
-            meshes = os.path.join(folder, "meshes.glb")
-            export_gltf(obj, meshes, morph_normals=morph_normals, animations=False)
-            with open(meshes, "rb") as f:
+            template = os.path.join(folder, "character.glb")
+            export_gltf(obj, template, morph_normals=morph_normals, animations=False)
+            with open(template, "rb") as f:
                 self.document, self.binary = gltf.read_glb(f.read())
-        self.nodes = {node.get("name"): i for i, node in enumerate(self.document["nodes"])}
-        self.targets = gltf.target_names(self.document)
 
     def frame_range(self):
-        """The first and last frame that any exported shape key's curve keys (else the scene's)."""
-        ranges = [fc.range() for o in exported_objects(self.obj) if o.data.shape_keys is not None
-                  for fc in animation.playing_curves(o).values()]
+        """The first and last frame that the character's shape keys animate (else the scene's)."""
+        ranges = [r for r in (animation.animated_range(o) for o in _meshes(exported_objects(self.obj))) if r]
         if not ranges:
             scene = bpy.context.scene
             return scene.frame_start, scene.frame_end
@@ -202,20 +287,6 @@ class ClipExporter:
 
     def write(self, path, name, frame_start, frame_end):
         started = time.perf_counter()
-        scene = bpy.context.scene
-        frames = np.arange(int(frame_start), int(frame_end) + 1, dtype=np.float64)
-        weights = {}
-        objects = exported_objects(self.obj)
-        for obj in objects:
-            node = self.nodes.get(obj.name)
-            if node in self.targets:
-                weights[node] = animation.key_weights(obj, self.targets[node], frames)
-        document, binary = gltf.with_weights_animation(self.document, self.binary, name,
-                                                       frames * scene.render.fps_base / scene.render.fps, weights)
-        data = gltf.write_glb(document, binary)
-
-        def write(target):
-            with open(target, "wb") as f:
-                f.write(data)
-
-        return _summary(_write_atomically(path, write), objects, started)
+        meshes = _meshes(exported_objects(self.obj))
+        document, binary = _with_weights(self.document, self.binary, meshes, name, frame_start, frame_end, None)
+        return _write_document(path, document, binary, meshes, started)

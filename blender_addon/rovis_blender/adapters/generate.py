@@ -1,78 +1,138 @@
-"""Generate and Clear: text to keys on an object's shape keys (and its children's, so that the
-bundled head's teeth and tongue move with it)."""
+"""Generate and Clear: text to keys on a character's shape keys. Any part of the character may be
+given (a face mesh, a sibling mesh, the armature): every mesh of it that carries mapped keys is
+driven (adapters/character.py)."""
 import bpy
 
 from .. import native
 from ..logic import caption, keyplan, mapping
-from . import animation
+from . import animation, character
 from . import caption as caption_object
 
 
-def animated_objects(obj):
-    """The object and its mesh children that have shape keys."""
-    objects = [o for o in (obj, *obj.children) if o.type == "MESH" and o.data.shape_keys is not None]
-    if not objects:
-        raise mapping.MappingError(f"'{obj.name}' has no shape keys for RoVis to animate; add the RoVis head or a rig with visemes")
-    return objects
+def character_meshes(obj):
+    """The meshes with shape keys of `obj`'s character, or a MappingError saying there are none."""
+    meshes = character.keyed_meshes(character.character_objects(obj))
+    if not meshes:
+        raise mapping.MappingError(f"'{obj.name}' and its character have no shape keys for RoVis to animate; "
+                                   f"add the RoVis head or a rig with visemes")
+    return meshes
+
+
+def _table_rows(obj):
+    """The character's own mapping table: the rows of `obj`, else of another part that has some."""
+    for part in character.character_objects(obj):
+        rows = [(row.channel, row.key, row.weight) for row in getattr(part, "rovis_mapping", ())]
+        if rows:
+            return rows
+    return []
+
+
+def choose_preset(obj, preset=None, channels=None):
+    """(preset, RigKeys, reason) for `obj`'s character: the character's own mapping table; else
+    `preset` by id; else its VRM expression table; else the preset its keys fit best (by what
+    they move, not only their names)."""
+    meshes = character_meshes(obj)
+    rig = character.rig_keys(meshes)
+    presets = mapping.load_presets()
+    rows = _table_rows(obj)
+    if rows and preset is None:
+        return mapping.custom_preset(rows, channels, rig), rig, "the character's own mapping table"
+    if preset is not None:
+        if preset == "vrm_table":
+            table, source = character.vrm_expressions(character.character_objects(obj))
+            if not table:
+                raise mapping.MappingError(f"'{obj.name}' has no VRM expression table (import it with the VRM add-on, "
+                                           f"or read it from the .vrm file)")
+            return mapping.vrm_table_preset(presets["vrm"], table, source), rig, source
+        if preset not in presets:
+            raise mapping.MappingError(f"unknown preset '{preset}'; use one of {', '.join([*presets, 'vrm_table'])}")
+        return presets[preset], rig, "chosen"
+    table, source = character.vrm_expressions(character.character_objects(obj))
+    if table:
+        return mapping.vrm_table_preset(presets["vrm"], table, source), rig, source
+    found = mapping.detect_preset(rig, presets)
+    if found.preset is None:
+        raise mapping.MappingError(f"no mapping preset fits the shape keys of '{obj.name}': {found.reason}")
+    return presets[found.preset], rig, found.reason
 
 
 def generate(obj, text, *, rate=1.0, syllables_per_second=0.0, model="paper", emotion_intensity=1.0, blinks=True, seed=1,
              fps=None, frame_start=None, density="bezier", tolerance=0.01, preset=None, on_missing="error",
              caption_mode="NONE", caption_display="OVERLAY", timing=None):
-    """Animates `obj` saying `text`. Everything is worked out first; Blender data changes only
-    when it all succeeded. Raises the core's InputError (with line:column) for bad text,
-    MappingError for a rig that lacks keys, ValueError for bad settings. With `timing` (a
-    rovis.Timing for this text) the phonemes follow a sound's times. Returns a summary."""
+    """Animates the character of `obj` saying `text`. Everything is worked out first; Blender
+    data changes only when it all succeeded. Raises the core's InputError (with line:column) for
+    bad text, MappingError for a character that lacks keys, ValueError for bad settings. With
+    `timing` (a rovis.Timing for this text) the phonemes follow a sound's times. Returns a
+    summary: keys, curves, the meshes driven, the preset and why, what was skipped and lost, and
+    the keys of yours that override RoVis's."""
     core = native.require_core()
     scene = bpy.context.scene
     settings = keyplan.Settings(fps=fps or scene.render.fps / scene.render.fps_base,
                                 frame_start=scene.frame_start if frame_start is None else frame_start,
                                 density=density, tolerance=tolerance)
     settings.check()
-    objects = animated_objects(obj)
-    table = [(row.channel, row.key, row.weight) for row in getattr(obj, "rovis_mapping", ())]
-    if table and preset is None:  # the object's own table wins over detection
-        chosen = mapping.custom_preset(table)
-        keys_by_object = {o.name: [b.name for b in o.data.shape_keys.key_blocks[1:]] for o in objects}
-    else:
-        chosen, keys_by_object = chosen_preset(obj, preset)
-    tracks = core.animate(text, rate=rate, syllables_per_second=syllables_per_second, model=model,
-                          emotion_intensity=emotion_intensity, blinks=blinks, seed=seed, timing=timing)
-    mapped = mapping.resolve(chosen, tracks.channels, keys_by_object, on_missing)
-    plans = keyplan.plan_curves(tracks, mapped, settings, fit_samples=core.fit_samples)
-    captions = caption.caption_timeline(tracks, text, caption_mode)
     if caption_display not in {d[0] for d in caption_object.DISPLAYS}:
         raise ValueError(f"caption_display must be OVERLAY or OBJECT, not {caption_display!r}")
+    tracks = core.animate(text, rate=rate, syllables_per_second=syllables_per_second, model=model,
+                          emotion_intensity=emotion_intensity, blinks=blinks, seed=seed, timing=timing)
+    chosen, rig, reason = choose_preset(obj, preset, tracks.channels)
+    mapped = mapping.resolve(chosen, tracks.channels, rig, on_missing, active=keyplan.active_channels(tracks))
+    if not any(c.startswith("viseme.") for c in mapped.targets):
+        raise mapping.MappingError(f"preset '{chosen.name}' finds no key on '{obj.name}' that moves the mouth; "
+                                   f"pick another preset or fill the mapping table")
+    plans = keyplan.plan_curves(tracks, mapped, settings, fit_samples=core.fit_samples)
+    captions = caption.caption_timeline(tracks, text, caption_mode)
+    meshes = {m.name: m for m in character_meshes(obj)}
+    overrides = {}
+    for name in mapped.meshes:
+        ranges = animation.user_key_ranges(meshes[name].data.shape_keys)
+        driven = {p.key for p in plans if p.object == name}
+        mine = {k: r for k, r in ranges.items() if k in driven}
+        if mine:
+            overrides[name] = mine
     window_manager = bpy.context.window_manager
-    window_manager.progress_begin(0, len(objects))
+    window_manager.progress_begin(0, len(mapped.meshes))
     try:
-        for step, o in enumerate(objects):
-            animation.write_curves(o, [p for p in plans if p.object == o.name])
+        for step, name in enumerate(mapped.meshes):
+            animation.write_curves(meshes[name], [p for p in plans if p.object == name], overrides.get(name))
             window_manager.progress_update(step + 1)
     finally:
         window_manager.progress_end()
-    caption_object.set_caption(scene, captions, settings.frame_start, settings.fps, caption_display, anchor=obj)
+    face = character.face_mesh(list(meshes.values()), mapped)
+    caption_object.set_caption(scene, captions, settings.frame_start, settings.fps, caption_display, anchor=face)
     result = keyplan.summary(tracks, mapped, plans, settings)
+    result["reason"] = reason
+    result["overrides"] = [f"{mesh}: {key} frames {first:g}-{last:g}" for mesh, keys in sorted(overrides.items())
+                           for key, (first, last) in sorted(keys.items())]
     scene.frame_end = max(scene.frame_end, int(result["frame_end"]))
     return result
 
 
 def chosen_preset(obj, preset=None):
-    """(the preset, {object: key names}): `preset` by id, else the one detected from the keys."""
-    keys_by_object = {o.name: [b.name for b in o.data.shape_keys.key_blocks[1:]] for o in animated_objects(obj)}
-    presets = mapping.load_presets()
-    preset_id = preset or mapping.detect_preset(keys_by_object, presets)
-    if preset_id not in presets:
-        raise mapping.MappingError(f"no mapping preset fits the shape keys of '{obj.name}'"
-                                   if preset is None else f"unknown preset '{preset}'; use one of {', '.join(presets)}")
-    return presets[preset_id], keys_by_object
+    """(the preset, RigKeys) for `obj`'s character, as Generate would choose it."""
+    chosen, rig, _reason = choose_preset(obj, preset)
+    return chosen, rig
 
 
 def fill_mapping_table(obj, preset=None):
     """Copies a preset's mapping (the detected one by default) into the object's table, to edit."""
     core = native.require_core()
-    chosen, keys_by_object = chosen_preset(obj, preset)
-    rows = mapping.preset_rows(chosen, core.animate("mama").channels, keys_by_object)
+    channels = core.animate("mama").channels
+    meshes = character_meshes(obj)
+    rig = character.rig_keys(meshes)
+    if preset is None:
+        table, source = character.vrm_expressions(character.character_objects(obj))
+        presets = mapping.load_presets()
+        if table:
+            chosen = mapping.vrm_table_preset(presets["vrm"], table, source)
+        else:
+            found = mapping.detect_preset(rig, presets)
+            if found.preset is None:
+                raise mapping.MappingError(f"no mapping preset fits the shape keys of '{obj.name}': {found.reason}")
+            chosen = presets[found.preset]
+    else:
+        chosen, rig, _ = choose_preset(obj, preset)
+    rows = [(c, key, w) for c, key, w in mapping.preset_rows(chosen, channels, rig) if rig.owners(key)]
     obj.rovis_mapping.clear()
     for channel, key, weight in rows:
         row = obj.rovis_mapping.add()
@@ -82,18 +142,20 @@ def fill_mapping_table(obj, preset=None):
 
 def emotion_keys(obj, preset=None):
     """The object's shape keys that the (detected) preset drives from emotion channels only."""
-    chosen, keys_by_object = chosen_preset(obj, preset)
-    names = set(keys_by_object[obj.name])
+    chosen, rig = chosen_preset(obj, preset)
+    names = set(rig.names.get(obj.name, ()))
     if chosen.identity:
         return sorted(n for n in names if n.startswith("emotion."))
     # A key that speech also drives (ARKit's jawOpen) must stay unmasked, or the mask would stop speech.
-    speech = {key for channel, targets in chosen.channels.items() if channel.startswith("viseme.") for key in targets}
-    return sorted({key for channel, targets in chosen.channels.items() if channel.startswith("emotion.")
-                   for key in targets if key in names and key not in speech})
+    speech = {key for channel in chosen.channels if channel.startswith("viseme.") for key, _ in chosen.terms(channel)}
+    return sorted({key for channel in chosen.channels if channel.startswith("emotion.")
+                   for key, _ in chosen.terms(channel) if key in names and key not in speech})
 
 
 def clear(obj):
-    """Removes RoVis's animation from `obj` (and its children); the user's stays."""
-    for o in (obj, *obj.children):
-        if o.type == "MESH":
-            animation.remove_curves(o)
+    """Removes RoVis's animation from `obj`'s character; the user's stays (and an action of
+    theirs that RoVis moved into the NLA is active again)."""
+    meshes = character.keyed_meshes(character.character_objects(obj))
+    for o in meshes:
+        animation.remove_curves(o)
+    return [o.name for o in meshes]

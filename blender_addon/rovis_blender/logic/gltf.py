@@ -50,11 +50,19 @@ def target_names(document):
     return names
 
 
-def with_weights_animation(document, binary, name, times, weights_by_node):
-    """A copy of the glTF with its animations replaced by one, `name`: LINEAR `weights` at
-    `times` (s) for each node, weights_by_node = {node index: array [time, target]}."""
+CLIPS = ("merged", "separate")
+
+
+def with_weights_animation(document, binary, name, times, weights_by_node, clips=None):
+    """A copy of the glTF with an animation `name` of LINEAR `weights` at `times` (s) for each
+    node, weights_by_node = {node index: array [time, target]}. The document must have no
+    animation, unless `clips` says what to do with its own (a skeleton's): "merged", the weights
+    join its first animation, renamed `name`, so that one clip plays both; "separate", they
+    become a second animation beside it."""
     document = copy.deepcopy(document)
-    if document.get("animations"):
+    if clips not in (None, *CLIPS):
+        raise ValueError(f"clips must be one of {', '.join(CLIPS)}, not {clips!r}")
+    if document.get("animations") and clips is None:
         raise ValueError("the template has animations already; export it without")
     times = np.ascontiguousarray(times, dtype=np.float32)
     blob = bytearray(_padded(binary, b"\0"))
@@ -79,8 +87,32 @@ def with_weights_animation(document, binary, name, times, weights_by_node):
         output = add(weights.reshape(-1), "SCALAR")
         animation["samplers"].append({"input": moments, "output": output, "interpolation": "LINEAR"})
         animation["channels"].append({"sampler": len(animation["samplers"]) - 1, "target": {"node": node, "path": "weights"}})
-    document["animations"] = [animation]
+    existing = document.get("animations") or []
+    if clips == "merged" and existing:
+        first = existing[0]
+        offset = len(first["samplers"])
+        first["samplers"] += animation["samplers"]
+        first["channels"] += [{"sampler": c["sampler"] + offset, "target": c["target"]} for c in animation["channels"]]
+        first["name"] = name
+    else:
+        document["animations"] = [*existing, animation]
     if not document.get("buffers"):
         document["buffers"] = [{}]
     document["buffers"][0]["byteLength"] = len(blob)
     return document, bytes(blob)
+
+
+def write_gltf_separate(document, binary, path):
+    """Writes `path` (.gltf JSON) and its buffer beside it (same name, .bin); returns both paths."""
+    import os
+
+    bin_path = os.path.splitext(path)[0] + ".bin"
+    document = copy.deepcopy(document)
+    if document.get("buffers"):
+        document["buffers"][0]["uri"] = os.path.basename(bin_path)
+        document["buffers"][0]["byteLength"] = len(binary)
+    with open(bin_path, "wb") as f:
+        f.write(binary)
+    with open(path, "w", encoding="utf-8") as f:
+        json.dump(document, f, separators=(",", ":"))
+    return path, bin_path

@@ -44,44 +44,80 @@ MIX_RATE = 240.0
 
 
 def plan_curves(tracks, mapping, settings, fit_samples=None):
-    """One CurvePlan per mapped shape key. A key driven by one channel takes that channel's
-    Bezier keys scaled by the weight (exact: the sum is linear). A key that mixes channels is
-    the mix clamped to [0, 1]: fitted with Bezier keys by `fit_samples` (the core's), or, at
-    density "frames", a LINEAR key on every frame."""
+    """One CurvePlan per mapped shape key. A key driven by one channel alone takes that
+    channel's Bezier keys scaled by the weight (exact: the sum is linear). Any other key (a mix
+    of channels, a product with another key, or one held back while the lips are sealed) is its
+    formula sampled and clamped to [0, 1]: fitted with Bezier keys by `fit_samples` (the
+    core's), or, at density "frames", a LINEAR key on every frame. Meshes that share a key and
+    its formula share one fit."""
     settings.check()
     fps, start = settings.fps, settings.frame_start
     channels = list(tracks.channels)
     beziers = tracks.keys(settings.tolerance) if settings.density == "bezier" else {}
-    cache = {}
+    sampled, values_at = {}, {}
+    terms_of = mapping.target_keys()
 
-    def mix(sources, rate):
-        if rate not in cache:
-            cache[rate] = tracks.sample(rate)
-        samples = cache[rate]
-        out = np.zeros(samples.shape[0], dtype=np.float64)
-        for channel, weight in sources:
-            out += weight * samples[:, channels.index(channel)]
-        return np.clip(out, 0.0, 1.0, out=out)
+    def samples(rate):
+        if rate not in sampled:
+            sampled[rate] = tracks.sample(rate)
+        return sampled[rate]
+
+    def channel(name, rate):
+        return samples(rate)[:, channels.index(name)].astype(np.float64)
+
+    def value(obj, key, rate):
+        """The key's formula at `rate`: linear terms, products with their factor key, the seal."""
+        if (obj, key, rate) in values_at:
+            return values_at[(obj, key, rate)]
+        out = np.zeros(samples(rate).shape[0], dtype=np.float64)
+        for term in terms_of[(obj, key)]:
+            if term.times:
+                out += term.weight * channel(term.channel, rate) * value(obj, term.times, rate)
+            else:
+                out += term.weight * channel(term.channel, rate)
+        np.clip(out, 0.0, 1.0, out=out)
+        gate = mapping.gates.get((obj, key))
+        if gate is not None:
+            out *= 1.0 - np.clip(channel(gate, rate), 0.0, 1.0)
+        values_at[(obj, key, rate)] = out
+        return out
 
     def bezier_plan(obj, key, rows, weight=1.0):
         return CurvePlan(obj, key, start + rows[:, 0] * fps, weight * rows[:, 1],
                          np.column_stack([start + rows[:, 2] * fps, weight * rows[:, 3]]),
                          np.column_stack([start + rows[:, 4] * fps, weight * rows[:, 5]]), "BEZIER")
 
+    def formula(obj, key):
+        """What decides the curve, so that meshes with the same formula share one fit."""
+        def expand(k):
+            return (tuple((t.channel, t.weight, expand(t.times) if t.times else None) for t in terms_of[(obj, k)]),
+                    mapping.gates.get((obj, k)))
+        return expand(key)
+
+    fitted = {}
     plans = []
-    for (obj, key), sources in sorted(mapping.target_keys().items()):
-        if settings.density == "bezier" and len(sources) == 1:
-            channel, weight = sources[0]
-            rows = beziers.get(channel)
-            plans.append(bezier_plan(obj, key, np.zeros((1, 6)) if rows is None else rows, weight))
+    for (obj, key), terms in sorted(terms_of.items()):
+        simple = len(terms) == 1 and not terms[0].times and (obj, key) not in mapping.gates
+        if settings.density == "bezier" and simple:
+            rows = beziers.get(terms[0].channel)
+            plans.append(bezier_plan(obj, key, np.zeros((1, 6)) if rows is None else rows, terms[0].weight))
         elif settings.density == "bezier" and fit_samples is not None:
-            plans.append(bezier_plan(obj, key, fit_samples(mix(sources, MIX_RATE).astype(np.float32), MIX_RATE, settings.tolerance)))
+            signature = formula(obj, key)
+            if signature not in fitted:
+                fitted[signature] = fit_samples(value(obj, key, MIX_RATE).astype(np.float32), MIX_RATE, settings.tolerance)
+            plans.append(bezier_plan(obj, key, fitted[signature]))
         else:
-            values = mix(sources, fps)
+            values = value(obj, key, fps)
             frames = start + np.arange(len(values), dtype=np.float64)
             points = np.column_stack([frames, values])
             plans.append(CurvePlan(obj, key, frames, values, points.copy(), points.copy(), "LINEAR"))
     return plans
+
+
+def active_channels(tracks, threshold=1e-3):
+    """The channels the text moves at all (sampled at 50 Hz): the ones a rig should show."""
+    peaks = tracks.sample(50.0).max(axis=0)
+    return [c for c, peak in zip(tracks.channels, peaks) if peak > threshold]
 
 
 def summary(tracks, mapping, plans, settings):
@@ -95,5 +131,6 @@ def summary(tracks, mapping, plans, settings):
         "frame_end": settings.frame_start + frame_count(tracks.duration, settings.fps) - 1,
         "preset": mapping.preset,
         "skipped": list(mapping.skipped),
-        "diagnostics": [f"{d.line}:{d.column} {d.message}" for d in tracks.diagnostics],
+        "meshes": list(mapping.meshes),
+        "diagnostics": [f"{d.line}:{d.column} {d.message}" for d in tracks.diagnostics] + list(mapping.diagnostics),
     }
