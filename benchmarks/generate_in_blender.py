@@ -26,18 +26,16 @@ for density in ("bezier", "frames"):
     print(f"generate_in_blender: Blender {bpy.app.version_string}, {words} words, {seconds:.0f} s of speech, "
           f"density {density}: {result['keys']} keys on {result['curves']} curves in {min(runs):.2f} s (best of 3)")
 
-# A rig whose keys mix channels (ARKit names on a small grid): those keys are fitted to the mix.
-bpy.ops.mesh.primitive_grid_add(x_subdivisions=20, y_subdivisions=20)
-rig = bpy.context.active_object
-rig.shape_key_add(name="Basis")
-for name in ("jawOpen", "mouthClose", "mouthFunnel", "mouthPucker", "mouthPressLeft", "mouthPressRight", "mouthStretchLeft",
-             "mouthStretchRight", "mouthSmileLeft", "mouthSmileRight", "mouthRollLower", "mouthUpperUpLeft", "mouthUpperUpRight",
-             "mouthLowerDownLeft", "mouthLowerDownRight", "eyeBlinkLeft", "eyeBlinkRight", "browInnerUp"):
-    rig.shape_key_add(name=name, from_mix=False)
+# An ARKit rig (tests/blender/rigs.py: a face and teeth, mouthClose on top of jawOpen): its keys
+# mix channels, multiply (mouthClose) or are held back while the lips are sealed: all fitted.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "blender"))
+import rigs  # noqa: E402
+
+rig = rigs.arkit_only()["head"]
 start = time.perf_counter()
 result = api.generate(rig, text, on_missing="skip")
-print(f"generate_in_blender: an ARKit rig, {seconds:.0f} s of speech: {result['keys']} keys on {result['curves']} curves "
-      f"in {time.perf_counter() - start:.2f} s")
+print(f"generate_in_blender: an ARKit rig ({', '.join(result['meshes'])}), {seconds:.0f} s of speech: "
+      f"{result['keys']} keys on {result['curves']} curves in {time.perf_counter() - start:.2f} s")
 
 # The naive way: keyframe_insert on every frame, 40 keys. It grows faster than linearly, so
 # measure a short stretch and say what a straight line would give for 14,400 frames.

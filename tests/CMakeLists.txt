@@ -56,7 +56,9 @@ set_tests_properties(python.align_accuracy PROPERTIES LABELS python TIMEOUT 300)
 # checks both the non-zero exit and that the failure was that assertion, inside Blender).
 set(addon_tests "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_addon.py" "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_head.py"
   "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_generate.py" "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_export.py"
-  "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_circular.py" "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_audio.py")
+  "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_circular.py" "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_audio.py"
+  "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_rigs.py" "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_characters.py"
+  "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_textured_gltf.py")
 set(failing_test "${CMAKE_CURRENT_SOURCE_DIR}/blender/selfcheck/test_deliberate_failure.py")
 set(expect_failure ${Python_EXECUTABLE} "${CMAKE_CURRENT_SOURCE_DIR}/blender/expect_failure.py" --)
 
