@@ -24,30 +24,15 @@ TEXT = "Mama bea apă, papa pune mere: bomba!"
 RIGS = {"Ready Player Me (ARKit + Oculus)": rigs.ready_player_me, "ARKit only": rigs.arkit_only,
         "Oculus only": rigs.oculus_only, "VRoid (Fcl_*)": rigs.vroid,
         "VRoid export, ARKit names dead": lambda: rigs.vroid_with_arkit_names(fcl=False),
-        "Preston Blair": rigs.preston_blair}
-PRESETS = ("arkit", "oculus", "vroid", "preston_blair")
+        "Preston Blair": rigs.preston_blair, "VRM-named keys": rigs.vrm_named}
+PRESETS = ("arkit", "oculus", "vroid", "vrm", "preston_blair")
 
-
-def middles(text, symbols):
-    utterance, tracks = core.phonemize(text), core.animate(text)
-    return [1 + 24 * (start + end) / 2 for index, start, end in tracks.phonemes if utterance.phonemes[index].ipa in symbols]
 
 
 def scene():
     bpy.ops.wm.read_homefile(use_empty=True)
     bpy.context.scene.render.fps, bpy.context.scene.frame_start = 24, 1
     return bpy.context.scene
-
-
-def measure(face):
-    gaps, drops = [], []
-    for frame in middles(TEXT, ("m", "p", "b")):
-        bpy.context.scene.frame_set(int(frame), subframe=frame % 1)
-        gaps.append(1000 * rigs.inner_lip_gap(face))
-    for frame in middles(TEXT, ("a",)):
-        bpy.context.scene.frame_set(int(frame), subframe=frame % 1)
-        drops.append(1000 * rigs.jaw_drop(face))
-    return max(gaps, key=abs), max(drops)
 
 
 print(f"characters_in_blender: Blender {bpy.app.version_string}")
@@ -63,7 +48,7 @@ for name, build in RIGS.items():
             summary = api.generate(parts["head"], TEXT, preset=preset, on_missing="skip")
         except ValueError:
             continue  # the preset finds nothing on this rig that moves the mouth
-        gap, drop = measure(parts["head"])
+        gap, drop = rigs.lips_and_jaw(parts["head"], core, TEXT)
         print(f"| {name} | {preset} | {'detected' if preset == detected else 'chosen'} | {gap:+.1f} | {drop:.1f} |")
 
 # Ten minutes of dialogue on the 4-mesh character (head, teeth with tongue, two eyes), then its export.

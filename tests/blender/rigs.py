@@ -742,6 +742,19 @@ def vroid_with_arkit_names(fcl=True, name_prefix=""):
     return _vroid(names, _recipes("vroid", "arkit", "oculus"), VROID_DEAD_ARKIT, name_prefix)
 
 
+# VRM 1.0's expression names, as some exporters write them onto a VRoid face's keys.
+VRM_NAMES = {"Fcl_MTH_A": "aa", "Fcl_MTH_I": "ih", "Fcl_MTH_U": "ou", "Fcl_MTH_E": "ee", "Fcl_MTH_O": "oh",
+             "Fcl_EYE_Close": "blink", "Fcl_ALL_Joy": "happy", "Fcl_ALL_Angry": "angry", "Fcl_ALL_Sorrow": "sad"}
+
+
+def vrm_named(name_prefix=""):
+    """A VRoid face whose mouth, blink and emotion keys carry VRM 1.0's expression names."""
+    parts = vroid(name_prefix)
+    for old, new in VRM_NAMES.items():
+        parts["face"].data.shape_keys.key_blocks[old].name = new
+    return parts
+
+
 # --- Measuring ----------------------------------------------------------------------------------
 
 def _world(obj, co):
@@ -827,3 +840,27 @@ def reset_keys(objs):
             for kb in ob.data.shape_keys.key_blocks[1:]:
                 kb.value = 0.0
     bpy.context.view_layer.update()
+
+
+# --- Measuring speech on a rig ------------------------------------------------------------------
+
+def phoneme_middles(core, text, symbols, fps=24, frame_start=1):
+    """Frames at the middle of each phoneme of `text` whose IPA is in `symbols`, as RoVis times
+    them (core: the `rovis` module)."""
+    utterance, tracks = core.phonemize(text), core.animate(text)
+    return [frame_start + fps * (start + end) / 2 for index, start, end in tracks.phonemes
+            if utterance.phonemes[index].ipa in symbols]
+
+
+def lips_and_jaw(face, core, text):
+    """(the worst inner-lip gap at the middle of the text's m, p and b, in mm and signed; the
+    largest jaw drop at the middle of its /a/s, mm) of the animated `face`, frame by frame."""
+    scene = bpy.context.scene
+    gaps, drops = [], []
+    for frame in phoneme_middles(core, text, ("m", "p", "b")):
+        scene.frame_set(int(frame), subframe=frame % 1)
+        gaps.append(1000 * inner_lip_gap(face))
+    for frame in phoneme_middles(core, text, ("a",)):
+        scene.frame_set(int(frame), subframe=frame % 1)
+        drops.append(1000 * jaw_drop(face))
+    return max(gaps, key=abs), max(drops)

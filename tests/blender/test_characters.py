@@ -15,7 +15,6 @@ import rigs
 from test_export import node_check
 from glb import Glb
 
-BILABIALS = ("m", "p", "b")
 TEXT = "Mama bea apă, papa pune mere: bomba!"
 
 
@@ -34,31 +33,9 @@ def rovis_actions():
     return [a for a in bpy.data.actions if a.get("rovis")]
 
 
-def phoneme_middles(core, text, symbols):
-    """Frames (at 24 fps from frame 1) at the middle of each phoneme of `symbols`."""
-    utterance = core.phonemize(text)
-    tracks = core.animate(text)
-    return [1 + 24 * (start + end) / 2 for index, start, end in tracks.phonemes
-            if utterance.phonemes[index].ipa in symbols]
-
-
-def measure(face, core, text=TEXT):
-    """(worst inner-lip gap at the middle of the bilabials, in mm, signed; jaw drop at the middle of
-    the /a/s, mm, the largest; the lower teeth's largest motion there, mm)."""
-    scene = bpy.context.scene
-    gaps, drops = [], []
-    for frame in phoneme_middles(core, text, BILABIALS):
-        scene.frame_set(int(frame), subframe=frame % 1)
-        gaps.append(1000 * rigs.inner_lip_gap(face))
-    for frame in phoneme_middles(core, text, ("a",)):
-        scene.frame_set(int(frame), subframe=frame % 1)
-        drops.append(1000 * rigs.jaw_drop(face))
-    worst = max(gaps, key=abs)
-    return worst, max(drops)
-
-
 # (rig builder, preset or None to detect, the preset detection must choose)
 RIGS = {
+    "vrm_named": (lambda: rigs.vrm_named(), None, "vrm"),
     "ready_player_me/arkit": (lambda: rigs.ready_player_me(), "arkit", "arkit"),
     "ready_player_me/oculus": (lambda: rigs.ready_player_me(), "oculus", "oculus"),
     "arkit_only": (lambda: rigs.arkit_only(), None, "arkit"),
@@ -79,7 +56,7 @@ def test_lips_meet_at_every_bilabial_and_the_jaw_drops_for_a(name, api, core):
     parts = build()
     summary = api.generate(parts["head"], TEXT, preset=preset, on_missing="skip")
     assert summary["preset"] == detected, summary["reason"]
-    gap, drop = measure(parts["head"], core)
+    gap, drop = rigs.lips_and_jaw(parts["head"], core, TEXT)
     print(f"rig {name}: preset {summary['preset']}, inner-lip gap at m/p/b {gap:+.1f} mm, jaw drop at /a/ {drop:.1f} mm")
     assert -3.0 <= gap <= 3.0, f"{name}: the lips are {gap:+.1f} mm apart at a bilabial"
     assert drop > 4.0, f"{name}: the jaw drops only {drop:.1f} mm for /a/"
@@ -96,7 +73,7 @@ def test_any_part_of_the_character_drives_all_its_meshes(api, core):
         assert "Wolf3D_Body" not in summary["meshes"], "a mesh without shape keys is not driven"
     scene = bpy.context.scene
     opened = []
-    for frame in phoneme_middles(core, TEXT, ("a",)):
+    for frame in rigs.phoneme_middles(core, TEXT, ("a",)):
         scene.frame_set(int(frame))
         opened.append(1000 * rigs.group_motion(parts["teeth"], "rig.teeth_lower"))
     assert max(opened) > 3.0, f"the lower teeth open with the jaw (at most {max(opened):.1f} mm)"
@@ -215,7 +192,7 @@ def test_hand_keys_override_rovis_only_between_the_first_and_last(api, core):
     summary = api.generate(head, TEXT, density="frames")
     assert summary["overrides"] == [f"{head.name}: jawOpen frames 10-30"]
     scene = bpy.context.scene
-    later = [f for f in phoneme_middles(core, TEXT, ("a",)) if f > 34]
+    later = [f for f in rigs.phoneme_middles(core, TEXT, ("a",)) if f > 34]
     assert later
     opened = []
     for frame in later:
@@ -287,6 +264,10 @@ def test_the_whole_character_exports_with_skin_skeleton_and_one_clip(api, tmp_pa
     assert report["errors"] == 0 and report["three"] == "loaded"
     assert any(m.get("skinned") for m in report["meshes"])
     print(f"export: {summary['bytes'] / 1e6:.2f} MB in {summary['seconds']:.2f} s")
+    text_form = str(tmp_path / "avatar.gltf")
+    api.export_gltf(parts["head"], text_form)
+    assert os.path.isfile(str(tmp_path / "avatar.bin"))
+    assert node_check(text_form)["errors"] == 0, "a .gltf with its .bin validates too"
     separate = str(tmp_path / "separate.glb")
     api.export_gltf(parts["armature"], separate, clips="separate")
     assert [a["name"] for a in Glb(separate).json["animations"]][-1] == "RoVis"
@@ -301,3 +282,29 @@ def test_the_caption_sits_under_the_face_not_at_the_feet(api):
     face_bottom = min((parts["head"].matrix_world @ v.co).z for v in parts["head"].data.vertices)
     assert parts["armature"].location.z < 0.01 and face_bottom > 1.3
     assert face_bottom - 0.15 < caption.location.z < face_bottom + 0.01, caption.location
+
+
+def test_a_textured_skinned_character_exports_with_its_textures(api, tmp_path):
+    """Third-party characters are textured: the export keeps the images, and the checker (the
+    Khronos validator, then three.js) loads them."""
+    empty_scene()
+    parts = rigs.ready_player_me()
+    image = bpy.data.images.new("skin", 32, 16)
+    image.pixels.foreach_set(np.tile([0.8, 0.6, 0.5, 1.0], 32 * 16).astype(np.float32))
+    image.pack()
+    material = bpy.data.materials.new("Wolf3D_Skin")
+    if not material.use_nodes:
+        material.use_nodes = True
+    nodes = material.node_tree.nodes
+    texture = nodes.new("ShaderNodeTexImage")
+    texture.image = image
+    material.node_tree.links.new(texture.outputs["Color"], nodes["Principled BSDF"].inputs["Base Color"])
+    parts["head"].data.materials.append(material)
+    parts["head"].data.uv_layers.new(name="UVMap")
+    api.generate(parts["head"], "Bună ziua!", preset="oculus")
+    path = str(tmp_path / "textured.glb")
+    api.export_gltf(parts["armature"], path)
+    report = node_check(path)
+    assert report["errors"] == 0 and report["three"] == "loaded" and not report["imageErrors"]
+    assert report["textures"]["loaded"] == 1 and report["textures"]["images"][0]["width"] == 32
+    assert any(m["baseColorMap"] for m in report["materials"] if m["name"] == "Wolf3D_Skin")
