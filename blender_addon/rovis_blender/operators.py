@@ -244,7 +244,7 @@ class RoVisExport:
 
     @classmethod
     def poll(cls, context):
-        return context.active_object is not None and context.active_object.type in ("MESH", "ARMATURE")
+        return context.active_object is not None
 
     def execute(self, context):
         from .adapters import export

@@ -21,6 +21,10 @@ class RoVisMappingRow(bpy.types.PropertyGroup):
     channel: bpy.props.StringProperty(name="Channel", description="A RoVis channel, e.g. viseme.a")
     key: bpy.props.StringProperty(name="Shape key", description="A shape key of this object or its children")
     weight: bpy.props.FloatProperty(name="Weight", default=1.0, min=0.0, max=1.0)
+    times: bpy.props.StringProperty(name="Times key", description="Scaled by this shape key's value as RoVis plays it "
+                                    "(ARKit's mouthClose x jawOpen); empty for none")
+    sealed: bpy.props.BoolProperty(name="Sealed", default=False,
+                                   description="Held back while the lips close for m, p and b (a key that parts the lips)")
 
 
 class RoVisSettings(bpy.types.PropertyGroup):

@@ -11,6 +11,8 @@ class ROVIS_UL_mapping(bpy.types.UIList):
         row.prop(item, "channel", text="", emboss=False)
         row.prop(item, "key", text="", icon="SHAPEKEY_DATA")
         row.prop(item, "weight", text="")
+        row.prop(item, "times", text="", icon="SHAPEKEY_DATA")
+        row.prop(item, "sealed", text="", icon="LOCKED" if item.sealed else "UNLOCKED", emboss=False)
 
 
 class SidebarPanel:

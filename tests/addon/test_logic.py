@@ -147,6 +147,28 @@ def test_a_misspelt_channel_or_key_in_the_mapping_table_names_the_nearest():
     assert logic.mapping.custom_preset([("viseme.a", "jawOpen", 1.0)], channels, rig).channels == {"viseme.a": {"jawOpen": 1.0}}
 
 
+def test_the_mapping_table_says_all_a_preset_says_products_and_seals_included():
+    """Fill from Preset, then Generate from the table, must keep ARKit's lips apart as the preset
+    does: mouthClose x jawOpen and the sealed keys travel in the table's rows."""
+    presets = logic.mapping.load_presets()
+    channels = rovis.animate("mama").channels
+    rig = {"Face": ["jawOpen", "mouthClose", "mouthPressLeft", "mouthLowerDownLeft"]}
+    rows = logic.mapping.preset_rows(presets["arkit"], channels, rig)
+    assert ("viseme.p_b_m", "mouthClose", 1.0, "jawOpen", False) in rows
+    assert ("viseme.a", "mouthLowerDownLeft", 0.2, "", True) in rows
+    table = logic.mapping.custom_preset([r for r in rows if r[1] in rig["Face"]], channels, rig)
+    tracks = rovis.animate("Mama, o bombă!")
+    settings = logic.keyplan.Settings(fps=100, density="frames")
+    from_table = {p.key: p.values for p in logic.keyplan.plan_curves(tracks, logic.mapping.resolve(table, tracks.channels, rig), settings)}
+    from_preset = {p.key: p.values for p in logic.keyplan.plan_curves(
+        tracks, logic.mapping.resolve(presets["arkit"], tracks.channels, rig, on_missing="skip"), settings)}
+    assert from_table.keys() == from_preset.keys()
+    for key in from_table:
+        assert np.allclose(from_table[key], from_preset[key]), key
+    with pytest.raises(logic.mapping.MappingError, match="no mesh of this character has a shape key 'jawOpne'"):
+        logic.mapping.custom_preset([("viseme.p_b_m", "mouthClose", 1.0, "jawOpne", False)], channels, rig)
+
+
 def test_arkit_closes_the_lips_no_further_than_the_jaw_is_open():
     """ARKit's mouthClose is sculpted on top of jawOpen: alone it pushes the lower lip through the
     upper one. Its value is the closure times jawOpen as RoVis plays it."""
@@ -175,6 +197,7 @@ def test_a_vrm_files_expressions_make_the_preset():
     preset = logic.mapping.vrm_table_preset(logic.mapping.load_presets()["vrm"], table, "test.vrm")
     assert preset.channels["viseme.a"] == {"Fcl_MTH_A": 1.0} and preset.channels["eyes.blink"] == {"Fcl_EYE_Close": 0.8}
     assert preset.channels["viseme.schwa"] == {"Fcl_MTH_A": 0.5}
+    assert preset.seal == {"channel": "viseme.p_b_m", "keys": ["Fcl_MTH_A"]}, "the lips seal through the binds too"
     # VRM 0.x: binds name a mesh and weigh 0-100; presets a i u e o, joy...
     old = {"meshes": [{"name": "Face", "primitives": [{"extras": {"targetNames": ["A", "Joy"]}}]}],
            "extensions": {"VRM": {"blendShapeMaster": {"blendShapeGroups": [

@@ -1,7 +1,10 @@
 """A minimal GLB reader for the tests (numpy only): the JSON, accessors as arrays, and each
 mesh's morph-weight animation, so that exports can be checked without Blender's importer."""
 import json
+import os
+import shutil
 import struct
+import subprocess
 
 import numpy as np
 
@@ -73,3 +76,24 @@ class Glb:
         return [(self.accessor(p["attributes"]["POSITION"]),
                  {n: self.accessor(t["POSITION"]) for n, t in zip(names, p.get("targets", []))})
                 for p in mesh["primitives"]]
+
+
+TOP = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+CHECK_GLTF = os.path.join(TOP, "tests", "export", "check_gltf.mjs")
+
+
+def check_gltf(path):
+    """(exit code, summary) of tests/export/check_gltf.mjs (the Khronos validator, then three.js
+    in node) on `path`, or a skip where this Blender runs without node (the sid chroot); the host
+    lanes set ROVIS_REQUIRE_NODE, and there a missing node fails."""
+    import pytest
+
+    node = shutil.which("node")
+    if node is None or not os.path.isdir(os.path.join(TOP, "node_modules", "three")):
+        if os.environ.get("ROVIS_REQUIRE_NODE"):
+            pytest.fail("node and the npm test tools (scripts/bootstrap) are needed for the glTF checks")
+        pytest.skip("no node here for the glTF validator and three.js")
+    run = subprocess.run([node, CHECK_GLTF, path], capture_output=True, text=True, timeout=120)
+    lines = run.stdout.splitlines()
+    assert run.returncode in (0, 1) and len(lines) == 1, f"not one JSON line:\n{run.stdout}{run.stderr}"
+    return run.returncode, json.loads(lines[0])

@@ -606,6 +606,7 @@ def _mesh_object(name, part, key_names=(), recipes=None, dead=(), parent=None):
         ob.shape_key_add(name="Basis", from_mix=False)
         for kname in key_names:
             kb = ob.shape_key_add(name=kname, from_mix=False)
+            kb.value = 0.0  # Blender 5.x makes a new key at 1; a rig arrives at rest
             d = None if kname in dead else recipes[kname](part)
             if d is not None and np.abs(d).max() > 1e-7:
                 kb.data.foreach_set("co", (part.co + d).astype(np.float32).ravel())

@@ -4,7 +4,6 @@ each, mouthClose sculpted on top of jawOpen), an ARKit-only face, an Oculus-only
 smile or blink, a VRoid Studio face with only Fcl_* keys, a VRoid export whose ARKit names move
 nothing, and Preston Blair mouths. The geometry is measured, not only the key values."""
 import importlib
-import json
 import os
 
 import bpy
@@ -14,6 +13,7 @@ import pytest
 import rigs
 from test_export import node_check
 from glb import Glb
+from test_textured_gltf import image_material
 
 TEXT = "Mama bea apă, papa pune mere: bomba!"
 
@@ -292,13 +292,7 @@ def test_a_textured_skinned_character_exports_with_its_textures(api, tmp_path):
     image = bpy.data.images.new("skin", 32, 16)
     image.pixels.foreach_set(np.tile([0.8, 0.6, 0.5, 1.0], 32 * 16).astype(np.float32))
     image.pack()
-    material = bpy.data.materials.new("Wolf3D_Skin")
-    if not material.use_nodes:
-        material.use_nodes = True
-    nodes = material.node_tree.nodes
-    texture = nodes.new("ShaderNodeTexImage")
-    texture.image = image
-    material.node_tree.links.new(texture.outputs["Color"], nodes["Principled BSDF"].inputs["Base Color"])
+    material = image_material("Wolf3D_Skin", image)
     parts["head"].data.materials.append(material)
     parts["head"].data.uv_layers.new(name="UVMap")
     api.generate(parts["head"], "Bună ziua!", preset="oculus")
@@ -308,3 +302,20 @@ def test_a_textured_skinned_character_exports_with_its_textures(api, tmp_path):
     assert report["errors"] == 0 and report["three"] == "loaded" and not report["imageErrors"]
     assert report["textures"]["loaded"] == 1 and report["textures"]["images"][0]["width"] == 32
     assert any(m["baseColorMap"] for m in report["materials"] if m["name"] == "Wolf3D_Skin")
+
+
+def test_a_table_filled_from_the_arkit_preset_keeps_the_lips_together(api, core):
+    """Fill from Preset copies mouthClose's 'times jawOpen' and the sealed keys into the rows, so
+    the table Generates what the preset does, lips and all."""
+    empty_scene()
+    head = rigs.arkit_only()["head"]
+    bpy.context.view_layer.objects.active = head
+    bpy.context.scene.rovis.preset = "arkit"
+    assert bpy.ops.rovis.mapping_fill() == {"FINISHED"}
+    close = next(r for r in head.rovis_mapping if r.key == "mouthClose")
+    assert close.times == "jawOpen" and any(r.sealed for r in head.rovis_mapping)
+    bpy.context.scene.rovis.preset = "AUTO"
+    summary = api.generate(head, TEXT)
+    assert summary["preset"] == "custom"
+    gap, drop = rigs.lips_and_jaw(head, core, TEXT)
+    assert -3.0 <= gap <= 3.0 and drop > 4.0, (gap, drop)

@@ -1,33 +1,22 @@
 """Export as a game team receives it: a .glb that the Khronos validator passes, that three.js
 loads, whose morph weights are RoVis's tracks and whose emotion targets carry the masks; an
 FBX that Blender reads back with its shape-key animation."""
-import json
 import os
-import shutil
-import subprocess
 
 import bpy
 import numpy as np
 import pytest
 
-from glb import Glb
+from glb import Glb, check_gltf
 
 TEXT = "<vesel> Bună ziua! <vesel> Ce mai faci?"
-TOP = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-CHECK_GLTF = os.path.join(TOP, "tests", "export", "check_gltf.mjs")
 
 
 def node_check(path):
-    """tests/export/check_gltf.mjs on `path` (glTF-Validator + three.js), or a skip where this
-    Blender runs without node (the sid chroot). The host lanes set ROVIS_REQUIRE_NODE."""
-    node = shutil.which("node")
-    if node is None or not os.path.isdir(os.path.join(TOP, "node_modules", "three")):
-        if os.environ.get("ROVIS_REQUIRE_NODE"):
-            pytest.fail("node and the npm test tools (scripts/bootstrap) are needed for the glTF checks")
-        pytest.skip("no node here for the glTF validator and three.js")
-    run = subprocess.run([node, CHECK_GLTF, path], capture_output=True, text=True, timeout=120)
-    assert run.returncode == 0, run.stdout + run.stderr
-    return json.loads(run.stdout)
+    """The glTF check (glb.check_gltf) on `path`, which must pass: its summary."""
+    code, summary = check_gltf(path)
+    assert code == 0, summary
+    return summary
 
 
 def test_glb_validates_loads_in_three_and_plays_the_tracks(head, api, core, tmp_path):

@@ -5,33 +5,17 @@ textures at their sizes. A file whose image bytes are broken fails the check wit
 not a crash. Needs no add-on: only Blender and, for the check, node with the npm test tools."""
 import json
 import os
-import shutil
 import struct
-import subprocess
 import zlib
 
 import bpy
 import numpy as np
 import pytest
 
-TOP = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-CHECK_GLTF = os.path.join(TOP, "tests", "export", "check_gltf.mjs")
+from glb import check_gltf as check
+
 PNG_SIZE = (64, 32)  # width, height: not square, so a swapped pair shows
 JPEG_SIZE = (16, 32)  # and the other way
-
-
-def check(path):
-    """(exit code, summary) of tests/export/check_gltf.mjs on `path`, or a skip where this Blender
-    runs without node (the sid chroot); the host lanes set ROVIS_REQUIRE_NODE."""
-    node = shutil.which("node")
-    if node is None or not os.path.isdir(os.path.join(TOP, "node_modules", "three")):
-        if os.environ.get("ROVIS_REQUIRE_NODE"):
-            pytest.fail("node and the npm test tools (scripts/bootstrap) are needed for the glTF checks")
-        pytest.skip("no node here for the glTF validator and three.js")
-    run = subprocess.run([node, CHECK_GLTF, path], capture_output=True, text=True, timeout=120)
-    lines = run.stdout.splitlines()
-    assert run.returncode in (0, 1) and len(lines) == 1, f"not one JSON line:\n{run.stdout}{run.stderr}"
-    return run.returncode, json.loads(lines[0])
 
 
 def image_material(name, image):

@@ -95,8 +95,9 @@ def user_key_ranges(key):
         for name, fc in curves(data.action).items():
             if len(fc.keyframe_points) and not fc.mute:
                 add(name, *fc.range())
+    ours = rovis_tracks(key)
     for track in data.nla_tracks:
-        if track.mute or track in rovis_tracks(key):
+        if track.mute or track in ours:
             continue
         for strip in track.strips:
             if strip.mute or strip.action is None or is_rovis(strip.action):
@@ -165,7 +166,9 @@ def _push_down(data):
     slot = getattr(data, "action_slot", None)
     track = data.nla_tracks.new()
     track.name = action.name
-    strip = track.strips.new(action.name, int(np.floor(action.frame_range[0])), action)
+    start = float(np.floor(action.frame_range[0]))
+    strip = track.strips.new(action.name, int(start), action)
+    strip.action_frame_start = start  # scene frame = action frame, also for keys off whole frames
     if slot is not None and hasattr(strip, "action_slot"):
         strip.action_slot = slot
     strip.blend_type = data.action_blend_type
@@ -193,17 +196,15 @@ def _remove_rovis(key):
 
 def _influence_outside(strip, first, last):
     """The strip plays fully except from `first` to `last`, where the user's keys play."""
-    strip.use_animated_influence = True
-    fcurve = strip.fcurves.find("influence") or strip.fcurves[0]
+    strip.use_animated_influence = True  # Blender adds a key at the current frame: replaced
+    fcurve = strip.fcurves[0]
     points = fcurve.keyframe_points
     while len(points):
-        points.remove(points[0], fast=True)
-    eps = 1e-3
-    frames = [first - eps, first, last, last + eps]
-    values = [1.0, 0.0, 0.0, 1.0]
-    points.add(len(frames))
-    points.foreach_set("co", np.column_stack([frames, values]).astype(np.float32).ravel())
-    points.foreach_set("interpolation", np.full(len(frames), _INTERPOLATION["LINEAR"], dtype=np.int32))
+        points.remove(points[0])
+    # Blender merges keys closer than 0.01 frame: the ramps take 0.02 (under a frame at any rate).
+    eps = 0.02
+    for frame, value in ((first - eps, 1.0), (first, 0.0), (last, 0.0), (last + eps, 1.0)):
+        points.insert(frame, value, options={"FAST"}).interpolation = "LINEAR"
     fcurve.update()
 
 

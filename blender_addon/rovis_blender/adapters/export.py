@@ -169,8 +169,8 @@ def _export(obj, path, write, atomic=True):
 
 
 def _checked_objects(obj):
-    if obj is None or obj.type not in ("MESH", "ARMATURE"):
-        raise ValueError("export needs a part of a character: a mesh with shape keys (the RoVis head or a rig) or its armature")
+    if obj is None:
+        raise ValueError("export needs a part of a character: a mesh with shape keys (the RoVis head or a rig), its armature or its parent")
     objects = exported_objects(obj)
     if not any(o.type == "MESH" and o.data.shape_keys is not None for o in objects):
         raise ValueError(f"'{obj.name}' and its character have no mesh with shape keys to export")

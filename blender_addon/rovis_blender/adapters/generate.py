@@ -21,20 +21,20 @@ def character_meshes(obj):
 def _table_rows(obj):
     """The character's own mapping table: the rows of `obj`, else of another part that has some."""
     for part in character.character_objects(obj):
-        rows = [(row.channel, row.key, row.weight) for row in getattr(part, "rovis_mapping", ())]
+        rows = [(row.channel, row.key, row.weight, row.times, row.sealed) for row in getattr(part, "rovis_mapping", ())]
         if rows:
             return rows
     return []
 
 
-def choose_preset(obj, preset=None, channels=None):
-    """(preset, RigKeys, reason) for `obj`'s character: the character's own mapping table; else
-    `preset` by id; else its VRM expression table; else the preset its keys fit best (by what
-    they move, not only their names)."""
+def choose_preset(obj, preset=None, channels=None, table=True):
+    """(preset, RigKeys, reason) for `obj`'s character: the character's own mapping table (unless
+    `table` is False); else `preset` by id; else its VRM expression table; else the preset its
+    keys fit best (by what they move, not only their names)."""
     meshes = character_meshes(obj)
     rig = character.rig_keys(meshes)
     presets = mapping.load_presets()
-    rows = _table_rows(obj)
+    rows = _table_rows(obj) if table else []
     if rows and preset is None:
         return mapping.custom_preset(rows, channels, rig), rig, "the character's own mapping table"
     if preset is not None:
@@ -118,25 +118,12 @@ def fill_mapping_table(obj, preset=None):
     """Copies a preset's mapping (the detected one by default) into the object's table, to edit."""
     core = native.require_core()
     channels = core.animate("mama").channels
-    meshes = character_meshes(obj)
-    rig = character.rig_keys(meshes)
-    if preset is None:
-        table, source = character.vrm_expressions(character.character_objects(obj))
-        presets = mapping.load_presets()
-        if table:
-            chosen = mapping.vrm_table_preset(presets["vrm"], table, source)
-        else:
-            found = mapping.detect_preset(rig, presets)
-            if found.preset is None:
-                raise mapping.MappingError(f"no mapping preset fits the shape keys of '{obj.name}': {found.reason}")
-            chosen = presets[found.preset]
-    else:
-        chosen, rig, _ = choose_preset(obj, preset)
-    rows = [(c, key, w) for c, key, w in mapping.preset_rows(chosen, channels, rig) if rig.owners(key)]
+    chosen, rig, _reason = choose_preset(obj, preset, table=False)
+    rows = [row for row in mapping.preset_rows(chosen, channels, rig) if rig.owners(row[1])]
     obj.rovis_mapping.clear()
-    for channel, key, weight in rows:
+    for channel, key, weight, times, sealed in rows:
         row = obj.rovis_mapping.add()
-        row.channel, row.key, row.weight = channel, key, weight
+        row.channel, row.key, row.weight, row.times, row.sealed = channel, key, weight, times, sealed
     return len(rows)
 
 

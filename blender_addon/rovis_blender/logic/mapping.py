@@ -125,35 +125,44 @@ def _nearest(word, choices):
     return f"; did you mean '{match[0]}'?" if match else ""
 
 
+SEAL_CHANNEL = "viseme.p_b_m"
+
+
 def custom_preset(rows, channels=None, rig=None):
-    """A preset from the panel's mapping table: rows of (channel, shape key, weight). A channel
-    RoVis does not have, or a shape key no mesh of the character has, is an error naming the row
-    and the nearest valid name: a typo must not silently drop a row."""
+    """A preset from the panel's mapping table: rows of (channel, shape key, weight[, times key,
+    sealed]). A channel RoVis does not have, or a shape key no mesh of the character has, is an
+    error naming the row and the nearest valid name: a typo must not silently drop a row."""
     known = set(channels or ())
     names = rig_from_names(rig).all_names() if rig is not None else None
-    out = {}
-    for number, (channel, key, weight) in enumerate(rows, 1):
+    out, sealed = {}, []
+    for number, row in enumerate(rows, 1):
+        channel, key, weight = row[:3]
+        times, seal = (tuple(row[3:5]) + ("", False))[:2]
         if not channel or not key:
             raise MappingError(f"mapping table row {number}: every row needs a channel and a shape key")
         if known and channel not in known:
             raise MappingError(f"mapping table row {number}: '{channel}' is not a RoVis channel{_nearest(channel, known)}")
-        if names is not None and key not in names:
-            raise MappingError(f"mapping table row {number}: no mesh of this character has a shape key '{key}'"
-                               f"{_nearest(key, names)}")
+        for name in (key, times) if times else (key,):
+            if names is not None and name not in names:
+                raise MappingError(f"mapping table row {number}: no mesh of this character has a shape key '{name}'"
+                                   f"{_nearest(name, names)}")
         if not 0.0 < weight <= 1.0:
             raise MappingError(f"mapping table row {number}: the weight of {channel} -> {key} must be in (0, 1], not {weight}")
-        out.setdefault(channel, {})[key] = weight
-    return Preset("custom", "Custom table", (), out)
+        out.setdefault(channel, {})[key] = {"weight": weight, "times": times} if times else weight
+        if seal:
+            sealed.append(key)
+    return Preset("custom", "Custom table", (), out, seal={"channel": SEAL_CHANNEL, "keys": sealed} if sealed else {})
 
 
 def preset_rows(preset, channels, rig):
-    """The rows a preset gives for these channels and meshes, to fill the table for editing
-    (a product term's weight is shown; the table itself has no products)."""
+    """The rows (channel, shape key, weight, times key, sealed) a preset gives for these channels
+    and meshes, to fill the table for editing: the table can say all that a preset says."""
     rig = rig_from_names(rig)
     if preset.identity:
         names = rig.all_names()
-        return [(c, c, 1.0) for c in channels if c in names]
-    return [(c, key, term.weight) for c in channels for key, term in preset.terms(c)]
+        return [(c, c, 1.0, "", False) for c in channels if c in names]
+    sealed = set(preset.seal.get("keys", ()))
+    return [(c, key, term.weight, term.times, key in sealed) for c in channels for key, term in preset.terms(c)]
 
 
 # --- choosing a preset by what the keys do ------------------------------------------------------
@@ -352,7 +361,11 @@ def vrm_table_preset(vrm_preset, expressions, source):
                 if w > 0.0:
                     channels.setdefault(channel, {})
                     channels[channel][key] = min(1.0, channels[channel].get(key, 0.0) + w)
-    return Preset("vrm_table", f"VRM expressions ({source})", (), channels, seal=vrm_preset.seal, source=source)
+    seal = {}
+    if vrm_preset.seal:  # the lip-parting expressions' keys
+        keys = sorted({key for expression in vrm_preset.seal["keys"] for _m, key, _w in expressions.get(expression, ())})
+        seal = {"channel": vrm_preset.seal["channel"], "keys": keys}
+    return Preset("vrm_table", f"VRM expressions ({source})", (), channels, seal=seal, source=source)
 
 
 def vrm_expressions_from_gltf(document):
