@@ -91,13 +91,16 @@ void declare_speech(py::module_& m) {
 
   m.def(
       "align",
-      [](py::object audio, const std::string& text, int rate, const std::string& voice) {
+      [](py::object audio, const std::string& text, int rate, const std::string& voice, const std::string& method, const std::string& model) {
+        if (method != "acoustic" && method != "warp") throw py::value_error("method must be 'acoustic' or 'warp', not '" + method + "'");
         Utterance u = phonemize(text);
         Sound sound = py::isinstance<py::str>(audio) || py::hasattr(audio, "__fspath__")
                           ? read_sound(py::str(audio).cast<std::string>())
                           : sound_of(audio.cast<py::array_t<float, py::array::c_style | py::array::forcecast>>(), rate);
         AlignSettings settings;
         settings.voice.voice = voice;
+        settings.method = method == "acoustic" ? AlignMethod::Acoustic : AlignMethod::Warp;
+        settings.acoustic_model = model;
         Alignment a;
         {
           py::gil_scoped_release release;
@@ -105,9 +108,12 @@ void declare_speech(py::module_& m) {
         }
         return timing_of(text, std::move(u), std::move(a));
       },
-      py::arg("audio"), py::arg("text"), py::kw_only(), py::arg("rate") = 0, py::arg("voice") = "ro",
+      py::arg("audio"), py::arg("text"), py::kw_only(), py::arg("rate") = 0, py::arg("voice") = "ro", py::arg("method") = "acoustic",
+      py::arg("model") = "",
       "Times `text` to a recording of it: `audio` is a file path (any format libsndfile reads) or mono samples "
-      "with `rate`. Raises Error for an unreadable file, a rate outside 8-192 kHz, or a sound with no speech.");
+      "with `rate`. method 'acoustic' (default; `model` is the acoustic model's folder, default the installed one) or "
+      "'warp' (against a synthesized voice with `voice`). Raises Error for an unreadable file, a rate outside 8-192 kHz, "
+      "or a sound with no speech.");
 
   m.def(
       "read_timing",

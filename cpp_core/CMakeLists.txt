@@ -44,9 +44,33 @@ endif()
 # alignment to a recording. It times the engine, so it sits beside io, after tracks.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ROVIS_AUDIO REQUIRED IMPORTED_TARGET espeak-ng sndfile samplerate fftw3f)
+# Forced alignment of human speech: PocketSphinx's HMM decoder with CMU Sphinx's US English
+# acoustic model (Debian's pocketsphinx-en-us, BSD-2), used cross-language (docs/audio.md).
+pkg_check_modules(ROVIS_ASR REQUIRED pocketsphinx)
+pkg_get_variable(ROVIS_ASR_MODELDIR pocketsphinx modeldir)
+set(ROVIS_ACOUSTIC_MODEL_DIR "${ROVIS_ASR_MODELDIR}/en-us/en-us" CACHE PATH "The acoustic model rovis align uses by default")
+add_library(rovis_asr INTERFACE)
+find_library(ROVIS_POCKETSPHINX_LIBRARY pocketsphinx HINTS ${ROVIS_ASR_LIBRARY_DIRS} REQUIRED)
+if(ROVIS_ASR_VERSION MATCHES "prealpha")
+  # Debian 12's 5prealpha API, with sphinxbase. Both .pc files name include folders that do not
+  # exist (sphinxbase's headers are under the multiarch folder), so the paths are found here.
+  find_path(ROVIS_POCKETSPHINX_INCLUDE pocketsphinx.h PATH_SUFFIXES pocketsphinx REQUIRED)
+  find_path(ROVIS_SPHINXBASE_INCLUDE sphinxbase/err.h PATH_SUFFIXES ${CMAKE_LIBRARY_ARCHITECTURE} REQUIRED)
+  find_library(ROVIS_SPHINXBASE_LIBRARY sphinxbase REQUIRED)
+  target_include_directories(rovis_asr INTERFACE "${ROVIS_POCKETSPHINX_INCLUDE}" "${ROVIS_SPHINXBASE_INCLUDE}"
+                                                 "${ROVIS_SPHINXBASE_INCLUDE}/sphinxbase")
+  target_link_libraries(rovis_asr INTERFACE "${ROVIS_POCKETSPHINX_LIBRARY}" "${ROVIS_SPHINXBASE_LIBRARY}")
+  target_compile_definitions(rovis_asr INTERFACE ROVIS_POCKETSPHINX_PREALPHA=1)
+else()  # 5.x: one library, ps_config_t
+  find_path(ROVIS_POCKETSPHINX_INCLUDE pocketsphinx.h HINTS ${ROVIS_ASR_INCLUDE_DIRS} REQUIRED)
+  target_include_directories(rovis_asr INTERFACE "${ROVIS_POCKETSPHINX_INCLUDE}")
+  target_link_libraries(rovis_asr INTERFACE "${ROVIS_POCKETSPHINX_LIBRARY}")
+endif()
 rovis_stage_library(speech SOURCES src/speech/sound.cpp src/speech/synthesis.cpp src/speech/features.cpp
-  src/speech/dtw.cpp src/speech/align.cpp src/speech/labels.cpp
-  LINKS rovis::tracks PRIVATE_LINKS PkgConfig::ROVIS_AUDIO nlohmann_json::nlohmann_json)
+  src/speech/dtw.cpp src/speech/align.cpp src/speech/labels.cpp src/speech/acoustic.cpp
+  LINKS rovis::tracks PRIVATE_LINKS PkgConfig::ROVIS_AUDIO rovis_asr nlohmann_json::nlohmann_json)
+set_source_files_properties(src/speech/acoustic.cpp PROPERTIES
+  COMPILE_DEFINITIONS "ROVIS_ACOUSTIC_MODEL_DIR=\"${ROVIS_ACOUSTIC_MODEL_DIR}\"")
 rovis_stage_library(io SOURCES src/io/json_export.cpp src/io/moho_export.cpp src/io/timing_export.cpp
   LINKS rovis::tracks rovis::phonology rovis::speech PRIVATE_LINKS nlohmann_json::nlohmann_json)
 

@@ -20,6 +20,8 @@ struct Outputs {
   std::optional<std::string> json, textgrid, labels, tracks, wav;
   double fps = 24.0;
   VoiceSettings voice;
+  AlignMethod method = AlignMethod::Acoustic;
+  std::optional<std::string> model;
   std::vector<std::string> words;  // the positional arguments
 };
 
@@ -39,6 +41,11 @@ Outputs parse(int argc, char** argv) {
     else if (arg == "--fps") o.fps = std::stod(value());
     else if (arg == "--voice") o.voice.voice = value();
     else if (arg == "--wpm") o.voice.words_per_minute = std::stoi(value());
+    else if (arg == "--method") {
+      const std::string method = value();
+      if (method != "acoustic" && method != "warp") throw std::invalid_argument("--method must be acoustic or warp, not " + method);
+      o.method = method == "acoustic" ? AlignMethod::Acoustic : AlignMethod::Warp;
+    } else if (arg == "--model") o.model = value();
     else if (arg.starts_with("--")) throw std::invalid_argument("unknown option " + arg);
     else o.words.push_back(arg);
   }
@@ -83,12 +90,14 @@ int speak_command(int argc, char** argv) {
 
 int align_command(int argc, char** argv) {
   const Outputs o = parse(argc, argv);
-  if (o.words.size() < 2) throw std::invalid_argument("usage: rovis align VOICE.wav TEXT [--json F] [--textgrid F] [--labels F] [--tracks F]");
+  if (o.words.size() < 2) throw std::invalid_argument("usage: rovis align VOICE.wav TEXT [--json F] [--textgrid F] [--labels F] [--tracks F] [--method acoustic|warp] [--model DIR]");
   if (o.wav) throw std::invalid_argument("--wav is for rovis speak: align reads the recording");
   const Utterance u = phonemize(joined(o.words, 1));
   const Sound recording = read_sound(o.words[0]);
   AlignSettings settings;
   settings.voice = o.voice;
+  settings.method = o.method;
+  if (o.model) settings.acoustic_model = *o.model;
   return write_outputs(o, u, align_recording(u, recording, settings), nullptr);
 }
 

@@ -1,6 +1,7 @@
 // Alignment times as JSON, TextGrid and Audacity labels (rovis/io/timing_export.hpp).
 #include "rovis/io/timing_export.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -59,6 +60,8 @@ std::string alignment_to_json(const Utterance& u, const Alignment& a) {
   for (std::size_t w = 0; w < u.words.size(); ++w)
     words.push_back({{"text", word_text(u, w)}, {"start", a.times.word_start[w].count()}, {"end", a.times.word_end[w].count()},
                      {"confidence", a.word_confidence[w]}, {"span", {u.words[w].source.begin, u.words[w].source.end}}});
+  if (a.word_fit.size() == u.words.size())
+    for (std::size_t w = 0; w < u.words.size(); ++w) words[w]["fit"] = a.word_fit[w];
   j["words"] = words;
   nlohmann::ordered_json phonemes = nlohmann::ordered_json::array();
   for (std::size_t p = 0; p < u.phonemes.size(); ++p) {
@@ -74,6 +77,8 @@ std::string alignment_to_json(const Utterance& u, const Alignment& a) {
   nlohmann::ordered_json diagnostics = nlohmann::ordered_json::array();
   for (const Diagnostic& d : a.diagnostics) diagnostics.push_back(d.message);
   j["diagnostics"] = diagnostics;
+  if (!a.method.empty()) j["method"] = a.method;
+  if (std::isfinite(a.fit)) j["fit"] = a.fit;
   return j.dump(1);
 }
 

@@ -3,11 +3,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
+#include <optional>
 #include <string>
 
+#include "rovis/speech/acoustic.hpp"
 #include "rovis/speech/dtw.hpp"
 #include "rovis/speech/features.hpp"
+#include "rovis/speech/labels.hpp"
+#include "rovis/text/normalize.hpp"
 
 namespace rovis {
 namespace {
@@ -56,10 +61,9 @@ Seconds rescaled(Seconds t, Seconds from0, Seconds from1, Seconds to0, Seconds t
   return to0 + (t - from0) * ((to1 - to0) / (from1 - from0));
 }
 
-}  // namespace
 
-Alignment align_recording(const Utterance& u, const Sound& recording, const AlignSettings& settings) {
-  if (u.words.empty()) throw Error("the text has no words to align");
+// The time warp against a synthesized voice: the fallback without an acoustic model.
+Alignment warp_alignment(const Utterance& u, const Sound& recording, const AlignSettings& settings) {
   const Synthesis tts = synthesize(u, settings.voice);
   const Features a = speech_features(resampled(tts.sound, kAnalysisRate));
   const Features b = speech_features(resampled(recording, kAnalysisRate));
@@ -155,6 +159,97 @@ Alignment align_recording(const Utterance& u, const Sound& recording, const Alig
   const double mean = std::accumulate(out.word_confidence.begin(), out.word_confidence.end(), 0.0) / static_cast<double>(words);
   if (mean < 0.35)
     out.diagnostics.push_back({Diagnostic::Severity::Warning, "alignment: low confidence (" + std::to_string(mean).substr(0, 4) + "): check that the text is what the recording says", {}});
+  out.method = "warp";
+  return out;
+}
+
+// Calibrated on the development recordings (docs/audio.md, benchmarks/align_human.py). A word
+// the recording says fits its phones at -1 to -5 nats a frame (the worst of 63 was -5.1, and its
+// boundaries were as good as the rest); a word it does not say falls to -8 and below (-11 for a
+// substituted word). A whole text that matches fits at -1.6 to -2.8; another sentence of the
+// same length needed the wide search, or fitted at -5.7.
+constexpr double kConfidentFit = -6.0;  // nats a frame: confidence 0.5 here
+constexpr double kFitSpread = 0.6;      // the logistic's width: -5 gives 0.84, -7 gives 0.16
+constexpr double kWrongText = -4.0;     // a whole text fitting worse than this is not what was said
+constexpr double kWrongWord = 0.1;      // a word below this confidence is named in the diagnostic
+constexpr Seconds kUntranscribed{1.0};  // this much on the noise model is speech the text lacks (breaths are shorter)
+
+// The noise the text leaves out: the decoder's silence and noise segments, less what the energy
+// detector finds silent in them. A short text in a long recording puts its speech there.
+std::optional<AcousticAlignment> untranscribed_checked(std::optional<AcousticAlignment> a, const Sound& recording) {
+  if (!a) return a;
+  const Features f = speech_features(resampled(recording, kAnalysisRate));
+  const auto quiet = silences(f, Seconds{0.05});
+  Seconds loud{0.0};
+  for (const auto& [s0, s1] : a->silences) {
+    Seconds covered{0.0};
+    for (const auto& [q0, q1] : quiet) covered += std::max(Seconds{0.0}, std::min(s1, q1) - std::max(s0, q0));
+    loud += std::max(Seconds{0.0}, (s1 - s0) - covered);
+  }
+  a->noise = std::max(a->noise, loud);
+  return a;
+}
+
+std::string fixed(double x, int decimals) {
+  char out[32];
+  std::snprintf(out, sizeof out, "%.*f", decimals, x);
+  return out;
+}
+
+}  // namespace
+
+Alignment align_recording(const Utterance& u, const Sound& recording, const AlignSettings& settings) {
+  if (u.words.empty()) throw Error("the text has no words to align");
+  if (recording.samples.empty()) throw Error("the recording has no speech in it: it is silent or empty");
+  std::vector<Diagnostic> notes;
+  if (settings.method == AlignMethod::Acoustic) {
+    const std::filesystem::path model = settings.acoustic_model.empty() ? default_acoustic_model() : settings.acoustic_model;
+    if (model.empty()) {
+      notes.push_back({Diagnostic::Severity::Warning, "alignment: no acoustic model was found (install pocketsphinx-en-us or set "
+                       "ROVIS_ACOUSTIC_MODEL): aligned by time warping against a synthesized voice, less accurate on human voices", {}});
+    } else if (auto acoustic = untranscribed_checked(align_acoustic(u, recording, model), recording);
+               acoustic && (!acoustic->strained || acoustic->fit >= kWrongText) && acoustic->noise < kUntranscribed) {
+      // A widened search's placement is kept only when it fits like a matching text; the noise
+      // model taking seconds of the recording means the text leaves speech out.
+      std::vector<Label> labels;
+      for (std::size_t w = 0; w < u.words.size(); ++w)
+        labels.push_back({acoustic->words[w].start, acoustic->words[w].end, to_utf8(u.script.word(u.script.tokens[u.words[w].token]))});
+      Alignment out = timing_from_labels(u, labels);
+      out.diagnostics.clear();  // every word has its label: nothing was guessed
+      out.method = "acoustic";
+      out.fit = acoustic->fit;
+      for (const AcousticWord& w : acoustic->words) out.word_fit.push_back(w.fit);
+      out.duration = Seconds{recording.seconds()};
+      out.silences.clear();
+      for (const auto& [s0, s1] : acoustic->silences)
+        if (s1 - s0 >= settings.shortest_pause) out.silences.emplace_back(s0, s1);
+      for (std::size_t w = 0; w < u.words.size(); ++w)
+        out.word_confidence[w] = 1.0 / (1.0 + std::exp(-(acoustic->words[w].fit - kConfidentFit) / kFitSpread));
+      std::string doubtful;
+      for (std::size_t w = 0; w < u.words.size(); ++w)
+        if (out.word_confidence[w] < kWrongWord) doubtful += (doubtful.empty() ? "" : ", ") + labels[w].text;
+      if (acoustic->fit < kWrongText || !doubtful.empty()) {
+        std::string why = "its sounds fit the text's phones " + fixed(-acoustic->fit, 2) +
+                          " nats a frame worse than the best phones (a matching text stays within " + fixed(-kWrongText, 1) + ")";
+        if (!doubtful.empty()) why += "; the words that fit worst: " + doubtful;
+        out.diagnostics.push_back({Diagnostic::Severity::Warning, "alignment: the recording does not seem to say this text: " + why +
+                                   "; check the transcript", {}});
+      }
+      return out;
+    } else if (acoustic && acoustic->noise >= kUntranscribed) {
+      notes.push_back({Diagnostic::Severity::Warning, "alignment: the recording does not seem to say this text: " + fixed(acoustic->noise.count(), 1) +
+                       " s of it fit none of the text's words; is the text missing words? (aligned by time warping instead)", {}});
+    } else if (acoustic) {
+      notes.push_back({Diagnostic::Severity::Warning, "alignment: the recording does not seem to say this text: only a widened search placed "
+                       "its words, and they fit " + fixed(-acoustic->fit, 2) + " nats a frame worse than the best phones; check the transcript "
+                       "(aligned by time warping instead)", {}});
+    } else {
+      notes.push_back({Diagnostic::Severity::Warning, "alignment: the recording does not seem to say this text: the acoustic model could not "
+                       "place its words in order; check the transcript (aligned by time warping instead)", {}});
+    }
+  }
+  Alignment out = warp_alignment(u, recording, settings);
+  out.diagnostics.insert(out.diagnostics.begin(), notes.begin(), notes.end());
   return out;
 }
 

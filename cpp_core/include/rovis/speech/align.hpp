@@ -1,9 +1,14 @@
 #pragma once
-// Stage "speech": timing an utterance to a recorded voice. The text is synthesized (espeak-ng),
-// both sounds become features, a multi-resolution time warp matches them, and the synthesizer's
-// phoneme boundaries are carried across it onto the recording; silences in the recording become
-// pauses, and each word gets a confidence.
+// Stage "speech": timing an utterance to a recorded voice. By default a trained acoustic model
+// places the words (rovis/speech/acoustic.hpp) and the engine's durations share each word's time
+// among its phonemes. Without a model, or when the text does not fit the recording, the text is
+// synthesized (espeak-ng), both sounds become features, a multi-resolution time warp matches
+// them, and the synthesizer's phoneme boundaries are carried across it onto the recording.
+// Silences in the recording become pauses, and each word gets a confidence.
+#include <cmath>
 #include <cstdint>
+#include <filesystem>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -14,8 +19,12 @@
 
 namespace rovis {
 
+enum class AlignMethod { Acoustic, Warp };
+
 struct AlignSettings {
-  VoiceSettings voice;            // the synthesized reference
+  AlignMethod method = AlignMethod::Acoustic;
+  std::filesystem::path acoustic_model;  // empty: default_acoustic_model()
+  VoiceSettings voice;            // the synthesized reference (the warp)
   std::size_t radius = 12;        // the time warp's band at each level, in frames
   Seconds shortest_pause{0.15};   // shorter silences are closures, not pauses
 };
@@ -26,6 +35,9 @@ struct Alignment {
   std::vector<std::pair<Seconds, Seconds>> silences;  // in the recording, at least shortest_pause long
   Seconds duration{0.0};                 // of the recording
   std::vector<Diagnostic> diagnostics;   // a text that seems too long or short for the sound...
+  std::string method;                    // "acoustic" or "warp": what placed the words
+  double fit = std::nan("");             // acoustic: the words' mean fit per frame (AcousticWord::fit)
+  std::vector<double> word_fit;          // acoustic: each word's
 };
 
 // Throws rovis::Error for a sound with no speech in it or an utterance with no words.

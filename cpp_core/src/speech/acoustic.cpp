@@ -1,0 +1,292 @@
+// Forced alignment with a trained acoustic model (rovis/speech/acoustic.hpp).
+#include "rovis/speech/acoustic.hpp"
+
+#include <pocketsphinx.h>
+#ifdef ROVIS_POCKETSPHINX_PREALPHA  // Debian 12's 5prealpha, with sphinxbase
+#include <sphinxbase/err.h>
+#else  // 5.x (Debian sid, 13)
+#include <pocketsphinx/err.h>
+#endif
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <random>
+#include <string>
+#include <string_view>
+
+#include "rovis/core/error.hpp"
+#include "rovis/core/tsv.hpp"
+
+#ifndef ROVIS_ACOUSTIC_MODEL_DIR
+#define ROVIS_ACOUSTIC_MODEL_DIR ""
+#endif
+
+namespace rovis {
+namespace {
+
+constexpr int kRate = 16000;      // the model's sample rate
+constexpr double kFrame = 0.01;   // its frame shift
+// A frame's window (410 samples) starts at its frame time, so its centre lies 12.8 ms later; a
+// boundary between two frames lies midway between their centres: 7.8 ms after the later
+// frame's start. Not a shift tuned on references: the front end's geometry.
+constexpr double kBoundaryOffset = (410.0 / 2.0 - 160.0 / 2.0) / kRate;
+constexpr double kScoreScale = 1 << 10;
+
+const std::map<std::string, std::string, std::less<>>& phone_table() {
+  static const auto table = [] {
+    std::map<std::string, std::string, std::less<>> out;
+    for (const TsvRow& row : parse_tsv(require_embedded_file("acoustic_phones.tsv"))) {
+      if (row.fields.size() < 2) throw DataError("acoustic_phones.tsv", row.line, "expected ipa <TAB> phones");
+      out.emplace(row.fields[0], row.fields[1]);
+    }
+    return out;
+  }();
+  return table;
+}
+
+// A phoneme's base: without palatalization (ʲ) or stress, as acoustic_phones.tsv keys them.
+std::string base_of(std::string_view ipa) {
+  std::string out(ipa);
+  for (std::string_view mark : {"ʲ", "ˈ", "ˌ", "ː"})
+    for (std::size_t at; (at = out.find(mark)) != std::string::npos;) out.erase(at, mark.size());
+  return out;
+}
+
+struct DecoderDeleter {
+  void operator()(ps_decoder_t* ps) const { ps_free(ps); }
+};
+using Decoder = std::unique_ptr<ps_decoder_t, DecoderDeleter>;
+
+// A dictionary file for the decoder to start from (it needs one); the words come later.
+class StarterDictionary {
+ public:
+  StarterDictionary() {
+    std::random_device seed;
+    const auto folder = std::filesystem::temp_directory_path();
+    for (int attempt = 0; attempt < 16 && path_.empty(); ++attempt) {
+      auto candidate = folder / ("rovis-dict-" + std::to_string(seed()) + std::to_string(seed()) + ".dict");
+      std::FILE* f = std::fopen(candidate.string().c_str(), "wx");  // exclusive: never someone else's file
+      if (f == nullptr) continue;
+      std::fputs("sil SIL\nnsn +NSN+\n", f);
+      std::fclose(f);
+      path_ = candidate;
+    }
+    if (path_.empty()) throw Error("the aligner could not write its dictionary in " + folder.string());
+  }
+  ~StarterDictionary() {
+    std::error_code ignored;
+    std::filesystem::remove(path_, ignored);
+  }
+  StarterDictionary(const StarterDictionary&) = delete;
+  StarterDictionary& operator=(const StarterDictionary&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// The two library generations differ in how a decoder is configured and how a search is named.
+// A wide search keeps paths the default beams prune: a text that differs from the recording in a
+// word or two still aligns, and the words that do not fit show in their scores.
+constexpr const char* kWideBeam = "1e-80";
+constexpr const char* kWideWordBeam = "1e-60";
+
+#ifdef ROVIS_POCKETSPHINX_PREALPHA
+Decoder configured_decoder(const std::string& hmm, const std::string& dict, bool wide) {
+  cmd_ln_t* config = cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict", dict.c_str(),
+                                 "-bestpath", "no", "-remove_silence", "no", "-fsgusefiller", "no", nullptr);
+  if (config != nullptr && wide) {
+    cmd_ln_set_float_r(config, "-beam", std::atof(kWideBeam));
+    cmd_ln_set_float_r(config, "-pbeam", std::atof(kWideBeam));
+    cmd_ln_set_float_r(config, "-wbeam", std::atof(kWideWordBeam));
+  }
+  if (config == nullptr) throw Error("the acoustic model in " + hmm + " could not be configured");
+  Decoder ps(ps_init(config));
+  cmd_ln_free_r(config);
+  return ps;
+}
+int add_grammar(ps_decoder_t* ps, const char* name, const char* jsgf) { return ps_set_jsgf_string(ps, name, jsgf); }
+int use_search(ps_decoder_t* ps, const char* name) { return ps_set_search(ps, name); }
+#else
+Decoder configured_decoder(const std::string& hmm, const std::string& dict, bool wide) {
+  ps_config_t* config = ps_config_init(nullptr);
+  if (config == nullptr || ps_config_set_str(config, "hmm", hmm.c_str()) == nullptr || ps_config_set_str(config, "dict", dict.c_str()) == nullptr ||
+      ps_config_set_bool(config, "bestpath", FALSE) == nullptr || ps_config_set_bool(config, "fsgusefiller", FALSE) == nullptr ||
+      (wide && (ps_config_set_float(config, "beam", std::atof(kWideBeam)) == nullptr ||
+                ps_config_set_float(config, "pbeam", std::atof(kWideBeam)) == nullptr ||
+                ps_config_set_float(config, "wbeam", std::atof(kWideWordBeam)) == nullptr))) {
+    if (config != nullptr) ps_config_free(config);
+    throw Error("the acoustic model in " + hmm + " could not be configured");
+  }
+  Decoder ps(ps_init(config));
+  ps_config_free(config);  // the decoder keeps its own reference
+  return ps;
+}
+int add_grammar(ps_decoder_t* ps, const char* name, const char* jsgf) { return ps_add_jsgf_string(ps, name, jsgf); }
+int use_search(ps_decoder_t* ps, const char* name) { return ps_activate_search(ps, name); }
+#endif
+
+Decoder load_decoder(const std::filesystem::path& model, const std::filesystem::path& dictionary, bool wide) {
+  static std::once_flag quiet;
+  std::call_once(quiet, [] { err_set_logfp(nullptr); });  // the library logs to stderr by default
+  const std::string hmm = model.string();
+  Decoder ps = configured_decoder(hmm, dictionary.string(), wide);
+  if (!ps) throw Error("the acoustic model in " + hmm + " could not be loaded");
+  return ps;
+}
+
+struct Segment {
+  std::string word;
+  int first = 0, last = 0;  // frames, inclusive
+  double ascr = 0.0;        // nats
+};
+
+std::vector<Segment> decode(ps_decoder_t* ps, const char* search, const std::vector<std::int16_t>& samples) {
+  if (use_search(ps, search) < 0) throw Error(std::string("the aligner's search '") + search + "' could not be set");
+  ps_start_utt(ps);
+  ps_process_raw(ps, samples.data(), samples.size(), FALSE, TRUE);
+  ps_end_utt(ps);
+  std::vector<Segment> out;
+  logmath_t* lmath = ps_get_logmath(ps);
+  for (ps_seg_t* seg = ps_seg_iter(ps); seg != nullptr; seg = ps_seg_next(seg)) {
+    Segment s;
+    s.word = ps_seg_word(seg);
+    if (s.word.empty() || s.word.front() == '(') continue;  // the grammar's null transitions: no frames of their own
+    ps_seg_frames(seg, &s.first, &s.last);
+    std::int32_t ascr = 0, lscr = 0, lback = 0;
+    ps_seg_prob(seg, &ascr, &lscr, &lback);
+    // The decoder keeps senone scores shifted down by SENSCR_SHIFT (10 bits) and relative to each
+    // frame's best senone; shifted back they are log-likelihood ratios in nats.
+    s.ascr = logmath_log_to_ln(lmath, ascr) * kScoreScale;
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+// Each frame's share of its segment's acoustic score.
+std::vector<double> per_frame(const std::vector<Segment>& segments, std::size_t frames) {
+  std::vector<double> out(frames, 0.0);
+  for (const Segment& s : segments) {
+    const int length = s.last - s.first + 1;
+    if (length <= 0) continue;
+    for (int f = std::max(0, s.first); f <= s.last && static_cast<std::size_t>(f) < frames; ++f)
+      out[static_cast<std::size_t>(f)] = s.ascr / length;
+  }
+  return out;
+}
+
+Seconds boundary(int frame) { return Seconds{frame * kFrame + kBoundaryOffset}; }
+
+}  // namespace
+
+std::filesystem::path default_acoustic_model() {
+  if (const char* chosen = std::getenv("ROVIS_ACOUSTIC_MODEL"); chosen != nullptr && *chosen != '\0') return chosen;
+  const std::filesystem::path built = ROVIS_ACOUSTIC_MODEL_DIR;
+  std::error_code ignored;
+  return !built.empty() && std::filesystem::exists(built / "mdef", ignored) ? built : std::filesystem::path{};
+}
+
+std::vector<std::string> acoustic_pronunciations(const Utterance& u) {
+  const auto& table = phone_table();
+  std::vector<std::string> out;
+  out.reserve(u.words.size());
+  for (const Word& w : u.words) {
+    std::string phones;
+    for (std::uint32_t p = w.phonemes_begin; p < w.phonemes_end; ++p) {
+      const auto found = table.find(base_of(u.phonemes[p].ipa));
+      if (found == table.end()) continue;  // a sound the table lacks takes its neighbours' frames
+      if (!phones.empty()) phones += ' ';
+      phones += found->second;
+    }
+    out.push_back(std::move(phones));
+  }
+  return out;
+}
+
+namespace {
+
+std::optional<AcousticAlignment> attempt(const Utterance& u, const std::vector<std::int16_t>& samples,
+                                         const std::filesystem::path& model, bool wide) {
+  StarterDictionary dictionary;
+  Decoder ps = load_decoder(model, dictionary.path(), wide);
+  const std::vector<std::string> pronunciations = acoustic_pronunciations(u);
+  // The forced grammar: the words in order, each optionally after silence or noise (a breath).
+  std::string forced = "#JSGF V1.0;\ngrammar forced;\n<pause> = [(sil | nsn)+];\npublic <text> =";
+  std::vector<std::size_t> spoken;  // utterance words that have phones
+  for (std::size_t w = 0; w < u.words.size(); ++w)
+    if (!pronunciations[w].empty()) spoken.push_back(w);
+  if (spoken.empty()) return std::nullopt;
+  for (std::size_t i = 0; i < spoken.size(); ++i) {
+    std::string name = "w";
+    name += std::to_string(spoken[i]);
+    // Only the last word updates the search: rebuilding it after every word is quadratic.
+    if (ps_add_word(ps.get(), name.c_str(), pronunciations[spoken[i]].c_str(), i + 1 == spoken.size()) < 0)
+      throw Error("the acoustic model does not know the phones '" + pronunciations[spoken[i]] + "'");
+    forced += " <pause> ";
+    forced += name;
+  }
+  forced += " <pause>;\n";
+  if (add_grammar(ps.get(), "forced", forced.c_str()) < 0)
+    throw Error("the aligner's grammar could not be built");
+
+  const std::vector<Segment> path = decode(ps.get(), "forced", samples);
+  const auto frames = static_cast<std::size_t>(std::max(0, ps_get_n_frames(ps.get())));
+  AcousticAlignment out;
+  out.words.resize(u.words.size());
+  std::vector<bool> placed(u.words.size(), false);
+  std::size_t next = 0;  // the words must come back complete and in order
+  for (const Segment& s : path) {
+    if (s.word == "sil" || s.word == "nsn" || s.word.front() == '<' || s.word.front() == '[' || s.word.front() == '+') {
+      out.silences.emplace_back(boundary(s.first), boundary(s.last + 1));
+      if (s.word == "nsn") out.noise += boundary(s.last + 1) - boundary(s.first);
+      continue;
+    }
+    if (s.word.size() < 2 || s.word[0] != 'w' || next >= spoken.size() || std::stoul(s.word.substr(1)) != spoken[next]) return std::nullopt;
+    AcousticWord& w = out.words[spoken[next]];
+    w.start = boundary(s.first), w.end = boundary(s.last + 1);
+    placed[spoken[next++]] = true;
+  }
+  if (next != spoken.size() || frames == 0) return std::nullopt;
+
+  const std::vector<double> score = per_frame(path, frames);
+  double total = 0.0;
+  std::size_t counted = 0;
+  for (const Segment& s : path) {
+    if (s.word.empty() || s.word[0] != 'w') continue;
+    const std::size_t w = std::stoul(s.word.substr(1));
+    double sum = 0.0;
+    for (int f = std::max(0, s.first); f <= s.last && static_cast<std::size_t>(f) < frames; ++f)
+      sum += score[static_cast<std::size_t>(f)];
+    const int length = std::max(1, s.last - s.first + 1);
+    out.words[w].fit = sum / length;
+    total += sum, counted += static_cast<std::size_t>(length);
+  }
+  out.fit = counted ? total / static_cast<double>(counted) : 0.0;
+  // Words without phones (none in Romanian text today) sit at the end of the word before them.
+  for (std::size_t w = 0; w < u.words.size(); ++w)
+    if (!placed[w]) out.words[w].start = out.words[w].end = w > 0 ? out.words[w - 1].end : Seconds{0.0};
+  out.strained = wide;
+  return out;
+}
+
+}  // namespace
+
+std::optional<AcousticAlignment> align_acoustic(const Utterance& u, const Sound& recording, const std::filesystem::path& model) {
+  if (u.words.empty()) throw Error("the text has no words to align");
+  const Sound sound = recording.rate == kRate ? recording : resampled(recording, kRate);
+  std::vector<std::int16_t> samples(sound.samples.size());
+  std::transform(sound.samples.begin(), sound.samples.end(), samples.begin(),
+                 [](float x) { return static_cast<std::int16_t>(std::lround(std::clamp(x, -1.0f, 1.0f) * 32767.0f)); });
+  // A widened search also places a text that differs from the recording: the caller judges it by
+  // its fit (`strained`).
+  if (auto found = attempt(u, samples, model, false)) return found;
+  return attempt(u, samples, model, true);
+}
+
+}  // namespace rovis
