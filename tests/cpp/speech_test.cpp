@@ -168,6 +168,22 @@ TEST(Alignment, AcousticWordsKeepTheirPhonesAndAWrongTextIsFlagged) {
   }
 }
 
+// A recording longer than a window (90 s) is aligned a minute at a time, each window ending in a
+// pause; the words of every window are placed, none twice and none lost at the seams.
+TEST(Alignment, ALongRecordingIsAlignedWindowByWindow) {
+  std::string text;
+  for (int i = 0; i < 17; ++i) text += "Ploaia de toamnă udă frunzele galbene din parc, iar copiii aleargă spre școală. ";
+  const Utterance u = phonemize(text);
+  const Synthesis recording = synthesize(u, {"ro+f2", 150});
+  ASSERT_GT(recording.sound.seconds(), 95.0) << "the test needs more than one window";
+  const Alignment a = align_recording(u, recording.sound);
+  ASSERT_EQ(a.method, "acoustic");
+  EXPECT_TRUE(a.diagnostics.empty()) << a.diagnostics.front().message;
+  const std::vector<double> errors = boundary_errors(recording.times, a.times);
+  EXPECT_LE(percentile(errors, 0.5), 0.020);
+  for (std::size_t w = 1; w < u.words.size(); ++w) EXPECT_GE(a.times.word_start[w], a.times.word_end[w - 1]) << "in order at word " << w;
+}
+
 TEST(Alignment, ALongerSilenceInTheRecordingBecomesAPause) {
   const Utterance u = phonemize("Muntele era acoperit de zăpadă");
   Synthesis recording = synthesize(u, {"ro+m1", 160});

@@ -22,6 +22,7 @@
 
 #include "rovis/core/error.hpp"
 #include "rovis/core/tsv.hpp"
+#include "rovis/speech/features.hpp"
 
 #ifndef ROVIS_ACOUSTIC_MODEL_DIR
 #define ROVIS_ACOUSTIC_MODEL_DIR ""
@@ -211,63 +212,106 @@ std::vector<std::string> acoustic_pronunciations(const Utterance& u) {
 
 namespace {
 
-std::optional<AcousticAlignment> attempt(const Utterance& u, const std::vector<std::int16_t>& samples,
-                                         const std::filesystem::path& model, bool wide) {
+// Long recordings are aligned a window at a time, so that the decoder's time and memory stay
+// those of a minute: each window's grammar is a prefix of the words not yet placed, the window
+// ends in a pause near its target length, and its last word (which the edge may cut) is placed
+// again by the next window.
+constexpr double kWindow = 60.0;        // seconds a window aims at
+constexpr double kSingleWindow = 90.0;  // a recording up to this long is one window
+constexpr std::size_t kWindowWords = 400;  // at most this many words in a window's grammar
+
+// Where the window starting at `start` (seconds) ends: the middle of the pause nearest its target
+// length, else the target itself; the end of the recording for the last window.
+double window_end(double start, double total, const std::vector<std::pair<Seconds, Seconds>>& quiet) {
+  if (total - start <= kSingleWindow) return total;
+  const double target = start + kWindow;
+  double best = target, distance = 0.3 * kWindow;
+  for (const auto& [q0, q1] : quiet) {
+    const double middle = (q0 + q1).count() / 2;
+    if ((q1 - q0).count() >= 0.2 && std::abs(middle - target) < distance) best = middle, distance = std::abs(middle - target);
+  }
+  return best;
+}
+
+std::string word_name(std::size_t w) {
+  std::string name = "w";
+  name += std::to_string(w);
+  return name;
+}
+
+std::optional<AcousticAlignment> attempt(const Utterance& u, const std::vector<std::int16_t>& samples, const std::filesystem::path& model,
+                                         bool wide, const std::vector<std::pair<Seconds, Seconds>>& quiet) {
   StarterDictionary dictionary;
   Decoder ps = load_decoder(model, dictionary.path(), wide);
   const std::vector<std::string> pronunciations = acoustic_pronunciations(u);
-  // The forced grammar: the words in order, each optionally after silence or noise (a breath).
-  std::string forced = "#JSGF V1.0;\ngrammar forced;\n<pause> = [(sil | nsn)+];\npublic <text> =";
   std::vector<std::size_t> spoken;  // utterance words that have phones
   for (std::size_t w = 0; w < u.words.size(); ++w)
     if (!pronunciations[w].empty()) spoken.push_back(w);
   if (spoken.empty()) return std::nullopt;
-  for (std::size_t i = 0; i < spoken.size(); ++i) {
-    std::string name = "w";
-    name += std::to_string(spoken[i]);
+  for (std::size_t i = 0; i < spoken.size(); ++i)
     // Only the last word updates the search: rebuilding it after every word is quadratic.
-    if (ps_add_word(ps.get(), name.c_str(), pronunciations[spoken[i]].c_str(), i + 1 == spoken.size()) < 0)
+    if (ps_add_word(ps.get(), word_name(spoken[i]).c_str(), pronunciations[spoken[i]].c_str(), i + 1 == spoken.size()) < 0)
       throw Error("the acoustic model does not know the phones '" + pronunciations[spoken[i]] + "'");
-    forced += " <pause> ";
-    forced += name;
-  }
-  forced += " <pause>;\n";
-  if (add_grammar(ps.get(), "forced", forced.c_str()) < 0)
-    throw Error("the aligner's grammar could not be built");
 
-  const std::vector<Segment> path = decode(ps.get(), "forced", samples);
-  const auto frames = static_cast<std::size_t>(std::max(0, ps_get_n_frames(ps.get())));
   AcousticAlignment out;
   out.words.resize(u.words.size());
   std::vector<bool> placed(u.words.size(), false);
-  std::size_t next = 0;  // the words must come back complete and in order
-  for (const Segment& s : path) {
-    if (s.word == "sil" || s.word == "nsn" || s.word.front() == '<' || s.word.front() == '[' || s.word.front() == '+') {
-      out.silences.emplace_back(boundary(s.first), boundary(s.last + 1));
-      if (s.word == "nsn") out.noise += boundary(s.last + 1) - boundary(s.first);
-      continue;
+  const double total = static_cast<double>(samples.size()) / kRate;
+  double fit_sum = 0.0;
+  std::size_t fit_frames = 0, next = 0;  // next: the first word of `spoken` not yet placed
+  double start = 0.0;
+  while (next < spoken.size()) {
+    const double end = window_end(start, total, quiet);
+    const bool last = end >= total;
+    const std::size_t words = last ? spoken.size() - next : std::min(kWindowWords, spoken.size() - next);
+    // The words in order, each optionally after silence or noise (a breath); in a window that is
+    // not the last, any prefix of them (nested optionals).
+    std::string grammar = "#JSGF V1.0;\ngrammar forced;\n<pause> = [(sil | nsn)+];\npublic <text> =";
+    for (std::size_t i = 0; i < words; ++i) {
+      grammar += (i == 0 || last) ? " <pause> " : " [<pause> ";
+      grammar += word_name(spoken[next + i]);
     }
-    if (s.word.size() < 2 || s.word[0] != 'w' || next >= spoken.size() || std::stoul(s.word.substr(1)) != spoken[next]) return std::nullopt;
-    AcousticWord& w = out.words[spoken[next]];
-    w.start = boundary(s.first), w.end = boundary(s.last + 1);
-    placed[spoken[next++]] = true;
+    if (!last) grammar += std::string(words - 1, ']');
+    grammar += " <pause>;\n";
+    if (add_grammar(ps.get(), "forced", grammar.c_str()) < 0) throw Error("the aligner's grammar could not be built");
+    const auto first_sample = static_cast<std::size_t>(start * kRate), last_sample = std::min(samples.size(), static_cast<std::size_t>(end * kRate));
+    const std::vector<std::int16_t> window(samples.begin() + static_cast<std::ptrdiff_t>(first_sample),
+                                           samples.begin() + static_cast<std::ptrdiff_t>(last_sample));
+    const std::vector<Segment> path = decode(ps.get(), "forced", window);
+    const auto frames = static_cast<std::size_t>(std::max(0, ps_get_n_frames(ps.get())));
+    const Seconds offset{static_cast<double>(first_sample) / kRate};
+    // The words come back in order; outside the last window the last one is placed again.
+    std::vector<const Segment*> found;
+    for (const Segment& seg : path) {
+      if (seg.word.size() < 2 || seg.word[0] != 'w') continue;
+      if (next + found.size() >= spoken.size() || std::stoul(seg.word.substr(1)) != spoken[next + found.size()]) return std::nullopt;
+      found.push_back(&seg);
+    }
+    if (frames == 0 || (last && found.size() != words) || (!last && found.size() < 2)) return std::nullopt;
+    const std::size_t keep = last ? found.size() : found.size() - 1;
+    const Seconds kept_end = last ? Seconds{total} : offset + boundary(found[keep - 1]->last + 1);
+    const std::vector<double> score = per_frame(path, frames);
+    for (std::size_t i = 0; i < keep; ++i) {
+      const Segment& seg = *found[i];
+      AcousticWord& w = out.words[spoken[next + i]];
+      w.start = offset + boundary(seg.first), w.end = offset + boundary(seg.last + 1);
+      double sum = 0.0;
+      for (int f = std::max(0, seg.first); f <= seg.last && static_cast<std::size_t>(f) < frames; ++f) sum += score[static_cast<std::size_t>(f)];
+      const int length = std::max(1, seg.last - seg.first + 1);
+      w.fit = sum / length;
+      fit_sum += sum, fit_frames += static_cast<std::size_t>(length);
+      placed[spoken[next + i]] = true;
+    }
+    for (const Segment& seg : path) {
+      const bool pause = seg.word == "sil" || seg.word == "nsn" || seg.word.front() == '<' || seg.word.front() == '[' || seg.word.front() == '+';
+      if (!pause || offset + boundary(seg.first) >= kept_end) continue;
+      out.silences.emplace_back(offset + boundary(seg.first), std::min(kept_end, offset + boundary(seg.last + 1)));
+      if (seg.word == "nsn") out.noise += out.silences.back().second - out.silences.back().first;
+    }
+    next += keep;
+    start = kept_end.count();
   }
-  if (next != spoken.size() || frames == 0) return std::nullopt;
-
-  const std::vector<double> score = per_frame(path, frames);
-  double total = 0.0;
-  std::size_t counted = 0;
-  for (const Segment& s : path) {
-    if (s.word.empty() || s.word[0] != 'w') continue;
-    const std::size_t w = std::stoul(s.word.substr(1));
-    double sum = 0.0;
-    for (int f = std::max(0, s.first); f <= s.last && static_cast<std::size_t>(f) < frames; ++f)
-      sum += score[static_cast<std::size_t>(f)];
-    const int length = std::max(1, s.last - s.first + 1);
-    out.words[w].fit = sum / length;
-    total += sum, counted += static_cast<std::size_t>(length);
-  }
-  out.fit = counted ? total / static_cast<double>(counted) : 0.0;
+  out.fit = fit_frames ? fit_sum / static_cast<double>(fit_frames) : 0.0;
   // Words without phones (none in Romanian text today) sit at the end of the word before them.
   for (std::size_t w = 0; w < u.words.size(); ++w)
     if (!placed[w]) out.words[w].start = out.words[w].end = w > 0 ? out.words[w - 1].end : Seconds{0.0};
@@ -285,8 +329,10 @@ std::optional<AcousticAlignment> align_acoustic(const Utterance& u, const Sound&
                  [](float x) { return static_cast<std::int16_t>(std::lround(std::clamp(x, -1.0f, 1.0f) * 32767.0f)); });
   // A widened search also places a text that differs from the recording: the caller judges it by
   // its fit (`strained`).
-  if (auto found = attempt(u, samples, model, false)) return found;
-  return attempt(u, samples, model, true);
+  std::vector<std::pair<Seconds, Seconds>> quiet;  // where long recordings may be cut
+  if (static_cast<double>(samples.size()) / kRate > kSingleWindow) quiet = silences(speech_features(sound), Seconds{0.2});
+  if (auto found = attempt(u, samples, model, false, quiet)) return found;
+  return attempt(u, samples, model, true, quiet);
 }
 
 }  // namespace rovis

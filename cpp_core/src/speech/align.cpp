@@ -172,7 +172,9 @@ constexpr double kConfidentFit = -6.0;  // nats a frame: confidence 0.5 here
 constexpr double kFitSpread = 0.6;      // the logistic's width: -5 gives 0.84, -7 gives 0.16
 constexpr double kWrongText = -4.0;     // a whole text fitting worse than this is not what was said
 constexpr double kWrongWord = 0.1;      // a word below this confidence is named in the diagnostic
-constexpr Seconds kUntranscribed{1.0};  // this much on the noise model is speech the text lacks (breaths are shorter)
+// Speech the text lacks: loud time on silence or noise beyond a second and a tenth of the
+// recording (breaths, and a synthesizer's weak vowels before pauses, stay under it).
+Seconds untranscribed_limit(const Sound& recording) { return std::max(Seconds{1.0}, Seconds{0.1 * recording.seconds()}); }
 
 // The noise the text leaves out: the decoder's silence and noise segments, less what the energy
 // detector finds silent in them. A short text in a long recording puts its speech there.
@@ -208,7 +210,7 @@ Alignment align_recording(const Utterance& u, const Sound& recording, const Alig
       notes.push_back({Diagnostic::Severity::Warning, "alignment: no acoustic model was found (install pocketsphinx-en-us or set "
                        "ROVIS_ACOUSTIC_MODEL): aligned by time warping against a synthesized voice, less accurate on human voices", {}});
     } else if (auto acoustic = untranscribed_checked(align_acoustic(u, recording, model), recording);
-               acoustic && (!acoustic->strained || acoustic->fit >= kWrongText) && acoustic->noise < kUntranscribed) {
+               acoustic && (!acoustic->strained || acoustic->fit >= kWrongText) && acoustic->noise < untranscribed_limit(recording)) {
       // A widened search's placement is kept only when it fits like a matching text; the noise
       // model taking seconds of the recording means the text leaves speech out.
       std::vector<Label> labels;
@@ -228,7 +230,9 @@ Alignment align_recording(const Utterance& u, const Sound& recording, const Alig
       std::string doubtful;
       for (std::size_t w = 0; w < u.words.size(); ++w)
         if (out.word_confidence[w] < kWrongWord) doubtful += (doubtful.empty() ? "" : ", ") + labels[w].text;
-      if (acoustic->fit < kWrongText || !doubtful.empty()) {
+      // Single words of a long text may fit poorly (their confidence says so); only the text as a
+      // whole decides whether it is what was said.
+      if (acoustic->fit < kWrongText) {
         std::string why = "its sounds fit the text's phones " + fixed(-acoustic->fit, 2) +
                           " nats a frame worse than the best phones (a matching text stays within " + fixed(-kWrongText, 1) + ")";
         if (!doubtful.empty()) why += "; the words that fit worst: " + doubtful;
@@ -236,7 +240,7 @@ Alignment align_recording(const Utterance& u, const Sound& recording, const Alig
                                    "; check the transcript", {}});
       }
       return out;
-    } else if (acoustic && acoustic->noise >= kUntranscribed) {
+    } else if (acoustic && acoustic->noise >= untranscribed_limit(recording)) {
       notes.push_back({Diagnostic::Severity::Warning, "alignment: the recording does not seem to say this text: " + fixed(acoustic->noise.count(), 1) +
                        " s of it fit none of the text's words; is the text missing words? (aligned by time warping instead)", {}});
     } else if (acoustic) {
