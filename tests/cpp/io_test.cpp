@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <iterator>
 #include <set>
 #include <sstream>
 #include <string>
@@ -12,6 +13,8 @@
 
 #include "rovis/io/json_export.hpp"
 #include "rovis/io/moho_export.hpp"
+#include "rovis/io/timing_export.hpp"
+#include "rovis/speech/labels.hpp"
 
 namespace rovis {
 namespace {
@@ -184,3 +187,21 @@ TEST(MohoMouths, EveryVisemeOfTheInventoryHasAPapagayoMouth) {
 
 }  // namespace
 }  // namespace rovis
+
+// Praat allows no zero-length interval: a word the timing squeezed to nothing still gets one, so
+// that the TextGrid, like the Audacity labels and the JSON, holds every word when read back.
+TEST(TimingExport, EveryWordSurvivesTheTextGridEvenWithNoTime) {
+  const rovis::Utterance u = rovis::phonemize("Bună ziua, copii.");
+  rovis::Alignment a = rovis::timing_from_labels(u, {{rovis::Seconds{0.1}, rovis::Seconds{0.5}, "bună"},
+                                                     {rovis::Seconds{0.5}, rovis::Seconds{0.5}, "ziua"},
+                                                     {rovis::Seconds{0.5}, rovis::Seconds{0.9}, "copii"}});
+  a.times.word_start[1] = a.times.word_end[1] = a.times.word_end[0];  // squeezed to nothing
+  a.duration = rovis::Seconds{1.0};
+  const rovis::LabelTiers back = rovis::read_textgrid(rovis::alignment_to_textgrid(u, a), "back.TextGrid");
+  std::vector<std::string> words;
+  for (const rovis::Label& l : back.words)
+    if (!l.text.empty()) words.push_back(l.text);
+  EXPECT_EQ(words, (std::vector<std::string>{"bună", "ziua", "copii"}));
+  std::istringstream audacity(rovis::alignment_to_audacity(u, a));
+  EXPECT_EQ(std::count(std::istreambuf_iterator<char>(audacity), {}, '\n'), 3);
+}

@@ -30,16 +30,22 @@ struct Interval {
   std::string text;
 };
 
-// A tier's intervals cover [0, duration] without gaps: the gaps become empty intervals.
+// A tier's intervals cover [0, duration] without gaps: the gaps become empty intervals. Praat
+// allows no interval of zero length, so a word that has none (a guess squeezed between its
+// neighbours) gets a millisecond, and the words after it move on by as much: reading the file
+// back must find every word.
 std::string tier(const std::string& name, const std::vector<Interval>& marks, Seconds duration, std::size_t number) {
+  constexpr Seconds kShortest{0.001};
   std::vector<Interval> all;
   Seconds at{0.0};
   for (const Interval& m : marks) {
-    if (m.end <= m.start) continue;
+    if (m.text.empty() && m.end <= m.start) continue;
     if (m.start > at + Seconds{1e-6}) all.push_back({at, m.start, ""});
-    all.push_back({std::max(at, m.start), m.end, m.text});
-    at = m.end;
+    const Seconds start = std::max(at, m.start);
+    all.push_back({start, std::max(m.end, start + kShortest), m.text});
+    at = all.back().end;
   }
+  duration = std::max(duration, at);
   if (duration > at + Seconds{1e-6}) all.push_back({at, duration, ""});
   std::string out = "    item [" + std::to_string(number) + "]:\n        class = \"IntervalTier\"\n        name = " + textgrid_string(name) +
                     "\n        xmin = 0\n        xmax = " + seconds(duration) + "\n        intervals: size = " + std::to_string(all.size()) + "\n";
