@@ -170,7 +170,9 @@ Alignment warp_alignment(const Utterance& u, const Sound& recording, const Align
 // same length needed the wide search, or fitted at -5.7.
 constexpr double kConfidentFit = -6.0;  // nats a frame: confidence 0.5 here
 constexpr double kFitSpread = 0.6;      // the logistic's width: -5 gives 0.84, -7 gives 0.16
-constexpr double kWrongText = -4.0;     // a whole text fitting worse than this is not what was said
+// A whole text fitting worse than this is not what was said: nearer the wrong texts (-5.7) than
+// the right ones (-2.8), since other speakers and rooms than the development speaker's fit worse.
+constexpr double kWrongText = -4.5;
 constexpr double kWrongWord = 0.1;      // a word below this confidence is named in the diagnostic
 // Speech the text lacks: loud time on silence or noise beyond a second and a tenth of the
 // recording (breaths, and a synthesizer's weak vowels before pauses, stay under it).
