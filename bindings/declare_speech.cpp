@@ -95,7 +95,7 @@ void declare_speech(py::module_& m) {
         if (method != "acoustic" && method != "warp") throw py::value_error("method must be 'acoustic' or 'warp', not '" + method + "'");
         Utterance u = phonemize(text);
         Sound sound = py::isinstance<py::str>(audio) || py::hasattr(audio, "__fspath__")
-                          ? read_sound(py::str(audio).cast<std::string>())
+                          ? read_sound(py::str(audio).cast<std::string>(), kAnalysisRate)
                           : sound_of(audio.cast<py::array_t<float, py::array::c_style | py::array::forcecast>>(), rate);
         AlignSettings settings;
         settings.voice.voice = voice;

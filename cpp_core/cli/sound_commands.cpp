@@ -93,7 +93,7 @@ int align_command(int argc, char** argv) {
   if (o.words.size() < 2) throw std::invalid_argument("usage: rovis align VOICE.wav TEXT [--json F] [--textgrid F] [--labels F] [--tracks F] [--method acoustic|warp] [--model DIR]");
   if (o.wav) throw std::invalid_argument("--wav is for rovis speak: align reads the recording");
   const Utterance u = phonemize(joined(o.words, 1));
-  const Sound recording = read_sound(o.words[0]);
+  const Sound recording = read_sound(o.words[0], kAnalysisRate);  // the aligners' rate, resampled as it is read
   AlignSettings settings;
   settings.voice = o.voice;
   settings.method = o.method;

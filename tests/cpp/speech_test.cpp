@@ -385,4 +385,22 @@ TEST(Labels, AForcedAlignersPhoneTierTimesThePhonemes) {
 }
 
 }  // namespace
+
+// Reading a file at the aligners' rate resamples it as it goes, block by block, and gives what
+// reading it whole and resampling gives: the same length and the same samples, nearly.
+TEST(Sound, ReadingAtARateMatchesReadingThenResampling) {
+  std::vector<float> tone(48000 * 3);
+  for (std::size_t i = 0; i < tone.size(); ++i) tone[i] = 0.5f * static_cast<float>(std::sin(2.0 * 3.14159265358979 * 440.0 * static_cast<double>(i) / 48000.0));
+  write_pcm16(scratch("tone48k.wav"), 48000, tone);
+  const Sound streamed = read_sound(scratch("tone48k.wav"), 16000);
+  const Sound whole = resampled(read_sound(scratch("tone48k.wav")), 16000);
+  ASSERT_EQ(streamed.rate, 16000);
+  ASSERT_NEAR(static_cast<double>(streamed.samples.size()), static_cast<double>(whole.samples.size()), 2.0);
+  double worst = 0.0;
+  for (std::size_t i = 100; i + 100 < std::min(streamed.samples.size(), whole.samples.size()); ++i)
+    worst = std::max(worst, static_cast<double>(std::abs(streamed.samples[i] - whole.samples[i])));
+  EXPECT_LT(worst, 1e-3);
+  EXPECT_THROW(read_sound(scratch("missing.wav"), 16000), Error);
+}
+
 }  // namespace rovis

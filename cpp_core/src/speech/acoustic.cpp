@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -323,14 +324,18 @@ std::optional<AcousticAlignment> attempt(const Utterance& u, const std::vector<s
 
 std::optional<AcousticAlignment> align_acoustic(const Utterance& u, const Sound& recording, const std::filesystem::path& model) {
   if (u.words.empty()) throw Error("the text has no words to align");
-  const Sound sound = recording.rate == kRate ? recording : resampled(recording, kRate);
-  std::vector<std::int16_t> samples(sound.samples.size());
-  std::transform(sound.samples.begin(), sound.samples.end(), samples.begin(),
-                 [](float x) { return static_cast<std::int16_t>(std::lround(std::clamp(x, -1.0f, 1.0f) * 32767.0f)); });
+  std::vector<std::int16_t> samples;
+  std::vector<std::pair<Seconds, Seconds>> quiet;  // where long recordings may be cut
+  {
+    Sound storage;  // a copy only when the recording is not at the model's rate (an hour's is 230 MB)
+    const Sound& sound = recording.rate == kRate ? recording : (storage = resampled(recording, kRate));
+    samples.reserve(sound.samples.size());
+    std::transform(sound.samples.begin(), sound.samples.end(), std::back_inserter(samples),
+                   [](float x) { return static_cast<std::int16_t>(std::lround(std::clamp(x, -1.0f, 1.0f) * 32767.0f)); });
+    if (sound.seconds() > kSingleWindow) quiet = silences(speech_features(sound), Seconds{0.2});
+  }
   // A widened search also places a text that differs from the recording: the caller judges it by
   // its fit (`strained`).
-  std::vector<std::pair<Seconds, Seconds>> quiet;  // where long recordings may be cut
-  if (static_cast<double>(samples.size()) / kRate > kSingleWindow) quiet = silences(speech_features(sound), Seconds{0.2});
   if (auto found = attempt(u, samples, model, false, quiet)) return found;
   return attempt(u, samples, model, true, quiet);
 }

@@ -182,7 +182,9 @@ Seconds untranscribed_limit(const Sound& recording) { return std::max(Seconds{1.
 // detector finds silent in them. A short text in a long recording puts its speech there.
 std::optional<AcousticAlignment> untranscribed_checked(std::optional<AcousticAlignment> a, const Sound& recording) {
   if (!a) return a;
-  const Features f = speech_features(resampled(recording, kAnalysisRate));
+  Sound storage;  // a copy only when the recording is not at the analysis rate already
+  const Sound& sound = recording.rate == kAnalysisRate ? recording : (storage = resampled(recording, kAnalysisRate));
+  const Features f = speech_features(sound);
   const auto quiet = silences(f, Seconds{0.05});
   Seconds loud{0.0};
   for (const auto& [s0, s1] : a->silences) {

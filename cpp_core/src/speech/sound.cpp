@@ -51,6 +51,53 @@ Sound read_sound(const std::filesystem::path& path) {
   return sound;
 }
 
+Sound read_sound(const std::filesystem::path& path, int rate) {
+  require_rate(rate, "the asked rate");
+  SF_INFO info{};
+  SoundFile file(sf_open(path.c_str(), SFM_READ, &info));
+  if (!file) throw Error("cannot read the audio file " + path.string() + ": " + sf_strerror(nullptr));
+  require_rate(info.samplerate, path.string());
+  if (info.frames <= 0 || info.channels <= 0) throw Error(path.string() + " holds no audio samples");
+  const auto channels = static_cast<std::size_t>(info.channels);
+  int status = 0;
+  const std::unique_ptr<SRC_STATE, SRC_STATE* (*)(SRC_STATE*)> converter(src_new(SRC_SINC_FASTEST, 1, &status), src_delete);
+  if (!converter) throw Error(std::string("cannot resample the sound: ") + src_strerror(status));
+  const double ratio = static_cast<double>(rate) / info.samplerate;
+  Sound sound{rate, {}};
+  sound.samples.reserve(static_cast<std::size_t>(static_cast<double>(info.frames) * ratio) + 16);
+  constexpr sf_count_t kBlock = 4096;
+  std::vector<float> block(static_cast<std::size_t>(kBlock) * channels), mono(kBlock),
+      converted(static_cast<std::size_t>(std::ceil(kBlock * ratio)) + 64);
+  bool any = false;
+  for (bool done = false; !done;) {
+    const sf_count_t frames = sf_readf_float(file.get(), block.data(), kBlock);
+    done = frames < kBlock;
+    for (sf_count_t f = 0; f < std::max<sf_count_t>(frames, 0); ++f) {
+      float sum = 0.0f;
+      for (std::size_t c = 0; c < channels; ++c) sum += block[static_cast<std::size_t>(f) * channels + c];
+      mono[static_cast<std::size_t>(f)] = sum / static_cast<float>(channels);
+    }
+    any = any || frames > 0;
+    SRC_DATA data{};
+    data.data_in = mono.data();
+    data.input_frames = static_cast<long>(std::max<sf_count_t>(frames, 0));
+    data.src_ratio = ratio;
+    data.end_of_input = done ? 1 : 0;
+    // The converter keeps some input back; at the end it is drained until nothing comes out.
+    do {
+      data.data_out = converted.data();
+      data.output_frames = static_cast<long>(converted.size());
+      if ((status = src_process(converter.get(), &data)) != 0) throw Error(std::string("cannot resample the sound: ") + src_strerror(status));
+      sound.samples.insert(sound.samples.end(), converted.begin(), converted.begin() + data.output_frames_gen);
+      data.data_in += data.input_frames_used;
+      data.input_frames -= data.input_frames_used;
+    } while (data.input_frames > 0 || (done && data.output_frames_gen > 0));
+  }
+  if (sf_error(file.get()) != SF_ERR_NO_ERROR) throw Error("cannot read the audio file " + path.string() + ": " + sf_strerror(file.get()));
+  if (!any || sound.samples.empty()) throw Error(path.string() + " holds no audio samples");
+  return sound;
+}
+
 Sound resampled(const Sound& sound, int rate) {
   require_rate(rate, "the asked rate");
   require_rate(sound.rate, "the sound");

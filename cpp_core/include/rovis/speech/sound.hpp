@@ -20,6 +20,9 @@ constexpr int kMinimumRate = 8000, kMaximumRate = 192000;
 // rovis::Error naming the file for an unreadable or unsupported file, a sample rate outside
 // [kMinimumRate, kMaximumRate] or a file with no samples.
 Sound read_sound(const std::filesystem::path& path);
+// The same file at `rate`, resampled as it is read: the file's own samples are never all held
+// (an hour at 48 kHz would be 690 MB). The same errors.
+Sound read_sound(const std::filesystem::path& path, int rate);
 
 // `sound` at `rate` (sinc resampling). Throws rovis::Error for a rate outside the range.
 Sound resampled(const Sound& sound, int rate);
