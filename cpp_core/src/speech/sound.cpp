@@ -25,14 +25,21 @@ void require_rate(int rate, const std::string& what) {
                 std::to_string(kMinimumRate) + " to " + std::to_string(kMaximumRate) + " Hz");
 }
 
-}  // namespace
-
-Sound read_sound(const std::filesystem::path& path) {
-  SF_INFO info{};
+// The file opened for reading, with its rate and length checked.
+SoundFile open_sound(const std::filesystem::path& path, SF_INFO& info) {
+  info = SF_INFO{};
   SoundFile file(sf_open(path.c_str(), SFM_READ, &info));
   if (!file) throw Error("cannot read the audio file " + path.string() + ": " + sf_strerror(nullptr));
   require_rate(info.samplerate, path.string());
   if (info.frames <= 0 || info.channels <= 0) throw Error(path.string() + " holds no audio samples");
+  return file;
+}
+
+}  // namespace
+
+Sound read_sound(const std::filesystem::path& path) {
+  SF_INFO info;
+  const SoundFile file = open_sound(path, info);
   const auto channels = static_cast<std::size_t>(info.channels);
   Sound sound{info.samplerate, {}};
   sound.samples.reserve(static_cast<std::size_t>(info.frames));
@@ -53,11 +60,8 @@ Sound read_sound(const std::filesystem::path& path) {
 
 Sound read_sound(const std::filesystem::path& path, int rate) {
   require_rate(rate, "the asked rate");
-  SF_INFO info{};
-  SoundFile file(sf_open(path.c_str(), SFM_READ, &info));
-  if (!file) throw Error("cannot read the audio file " + path.string() + ": " + sf_strerror(nullptr));
-  require_rate(info.samplerate, path.string());
-  if (info.frames <= 0 || info.channels <= 0) throw Error(path.string() + " holds no audio samples");
+  SF_INFO info;
+  const SoundFile file = open_sound(path, info);
   const auto channels = static_cast<std::size_t>(info.channels);
   int status = 0;
   const std::unique_ptr<SRC_STATE, SRC_STATE* (*)(SRC_STATE*)> converter(src_new(SRC_SINC_FASTEST, 1, &status), src_delete);
