@@ -61,7 +61,6 @@ Seconds rescaled(Seconds t, Seconds from0, Seconds from1, Seconds to0, Seconds t
   return to0 + (t - from0) * ((to1 - to0) / (from1 - from0));
 }
 
-
 // The time warp against a synthesized voice: the fallback without an acoustic model.
 Alignment warp_alignment(const Utterance& u, const Sound& recording, const AlignSettings& settings) {
   const Synthesis tts = synthesize(u, settings.voice);
