@@ -124,9 +124,12 @@ class ROVIS_OT_align(bpy.types.Operator):
             self.report({"ERROR"}, message)
             return {"CANCELLED"}
         for warning in result["diagnostics"]:
+            if settings.hide_text:  # the aligner names the words that fit worst; hidden, they may not show
+                warning = warning.split("; the words that fit worst:")[0]
             self.report({"WARNING"}, warning)
         if result.get("low_confidence"):
-            self.report({"WARNING"}, "RoVis is unsure of: " + ", ".join(result["low_confidence"]))
+            unsure = f"{len(result['low_confidence'])} words" if settings.hide_text else ", ".join(result["low_confidence"])
+            self.report({"WARNING"}, "RoVis is unsure of: " + unsure)
         self.report({"INFO"}, f"RoVis: {result['words']} words timed, {result['markers']} markers from frame {result['frame_start']}")
         return {"FINISHED"}
 
