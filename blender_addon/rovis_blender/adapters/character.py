@@ -32,17 +32,17 @@ def character_objects(obj):
         roots.append(armature)
     elif obj.parent is not None:
         roots.append(obj.parent)
-    members = {obj.name: obj}
-    for root in roots:
-        members.setdefault(root.name, root)
-        for child in root.children_recursive:
-            members.setdefault(child.name, child)
+    members = {}  # by pointer: a linked object may share a local one's name
+    for o in (obj, *roots):
+        members.setdefault(o.as_pointer(), o)
+        for child in o.children_recursive:
+            members.setdefault(child.as_pointer(), child)
     if armature is not None:
         for other in bpy.data.objects:
             if other.type == "MESH" and _armature_of(other) == armature:
-                members.setdefault(other.name, other)
-    scene_objects = bpy.context.scene.objects
-    return [o for o in members.values() if o.name in scene_objects or o == obj]
+                members.setdefault(other.as_pointer(), other)
+    in_scene = {o.as_pointer() for o in bpy.context.scene.objects}
+    return [o for o in members.values() if o.as_pointer() in in_scene or o == obj]
 
 
 def keyed_meshes(objects):
