@@ -324,19 +324,31 @@ std::optional<AcousticAlignment> attempt(const Utterance& u, const std::vector<s
 std::optional<AcousticAlignment> align_acoustic(const Utterance& u, const Sound& recording, const std::filesystem::path& model) {
   if (u.words.empty()) throw Error("the text has no words to align");
   std::vector<std::int16_t> samples;
-  std::vector<std::pair<Seconds, Seconds>> quiet;  // where long recordings may be cut
+  std::vector<std::pair<Seconds, Seconds>> quiet;
   {
     Sound storage;  // a copy only when the recording is not at the model's rate (an hour's is 230 MB)
     const Sound& sound = recording.rate == kRate ? recording : (storage = resampled(recording, kRate));
     samples.reserve(sound.samples.size());
     std::transform(sound.samples.begin(), sound.samples.end(), std::back_inserter(samples),
                    [](float x) { return static_cast<std::int16_t>(std::lround(std::clamp(x, -1.0f, 1.0f) * 32767.0f)); });
-    if (sound.seconds() > kSingleWindow) quiet = silences(speech_features(sound), Seconds{0.2});
+    quiet = silences(speech_features(sound), Seconds{0.05});  // by energy: window cuts, and the check below
   }
   // A widened search also places a text that differs from the recording: the caller judges it by
   // its fit (`strained`).
-  if (auto found = attempt(u, samples, model, false, quiet)) return found;
-  return attempt(u, samples, model, true, quiet);
+  std::optional<AcousticAlignment> found = attempt(u, samples, model, false, quiet);
+  if (!found) found = attempt(u, samples, model, true, quiet);
+  if (found) {
+    // Speech the text leaves out lands on silence or noise: their time, less what the energy
+    // detector finds quiet in it (a short text in a long recording puts its speech there).
+    Seconds loud{0.0};
+    for (const auto& [s0, s1] : found->silences) {
+      Seconds covered{0.0};
+      for (const auto& [q0, q1] : quiet) covered += std::max(Seconds{0.0}, std::min(s1, q1) - std::max(s0, q0));
+      loud += std::max(Seconds{0.0}, (s1 - s0) - covered);
+    }
+    found->noise = std::max(found->noise, loud);
+  }
+  return found;
 }
 
 }  // namespace rovis

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <numeric>
-#include <optional>
 #include <string>
 
 #include "rovis/speech/acoustic.hpp"
@@ -177,24 +176,6 @@ constexpr double kWrongWord = 0.1;      // a word below this confidence is named
 // recording (breaths, and a synthesizer's weak vowels before pauses, stay under it).
 Seconds untranscribed_limit(const Sound& recording) { return std::max(Seconds{1.0}, Seconds{0.1 * recording.seconds()}); }
 
-// The noise the text leaves out: the decoder's silence and noise segments, less what the energy
-// detector finds silent in them. A short text in a long recording puts its speech there.
-std::optional<AcousticAlignment> untranscribed_checked(std::optional<AcousticAlignment> a, const Sound& recording) {
-  if (!a) return a;
-  Sound storage;  // a copy only when the recording is not at the analysis rate already
-  const Sound& sound = recording.rate == kAnalysisRate ? recording : (storage = resampled(recording, kAnalysisRate));
-  const Features f = speech_features(sound);
-  const auto quiet = silences(f, Seconds{0.05});
-  Seconds loud{0.0};
-  for (const auto& [s0, s1] : a->silences) {
-    Seconds covered{0.0};
-    for (const auto& [q0, q1] : quiet) covered += std::max(Seconds{0.0}, std::min(s1, q1) - std::max(s0, q0));
-    loud += std::max(Seconds{0.0}, (s1 - s0) - covered);
-  }
-  a->noise = std::max(a->noise, loud);
-  return a;
-}
-
 std::string fixed(double x, int decimals) {
   char out[32];
   std::snprintf(out, sizeof out, "%.*f", decimals, x);
@@ -212,7 +193,7 @@ Alignment align_recording(const Utterance& u, const Sound& recording, const Alig
     if (model.empty()) {
       notes.push_back({Diagnostic::Severity::Warning, "alignment: no acoustic model was found (install pocketsphinx-en-us or set "
                        "ROVIS_ACOUSTIC_MODEL): aligned by time warping against a synthesized voice, less accurate on human voices", {}});
-    } else if (auto acoustic = untranscribed_checked(align_acoustic(u, recording, model), recording);
+    } else if (auto acoustic = align_acoustic(u, recording, model);
                acoustic && (!acoustic->strained || acoustic->fit >= kWrongText) && acoustic->noise < untranscribed_limit(recording)) {
       // A widened search's placement is kept only when it fits like a matching text; the noise
       // model taking seconds of the recording means the text leaves speech out.

@@ -29,7 +29,9 @@ struct AcousticAlignment {
   std::vector<std::pair<Seconds, Seconds>> silences;   // every silence or noise the decoder placed
   double fit = 0.0;                                    // the words' frames together, as AcousticWord::fit
   bool strained = false;  // the default search lost the text's path and a wide one was needed
-  Seconds noise{0.0};     // placed on the noise model: breaths, and speech the text does not say
+  // Speech the text does not say: the noise model's time, or the loud time the decoder put on
+  // silence or noise, whichever is more.
+  Seconds noise{0.0};
 };
 
 // The acoustic model to use: the ROVIS_ACOUSTIC_MODEL environment variable if set, else the one
