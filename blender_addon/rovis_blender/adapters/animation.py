@@ -184,7 +184,11 @@ def _push_down(data):
 
 
 def _remove_rovis(key):
+    """Takes RoVis's tracks and the actions only they used off `key`, and an action an older
+    RoVis left active."""
     data = key.animation_data
+    if data.action is not None and is_rovis(data.action):
+        data.action = None
     actions = set()
     for track in rovis_tracks(key):
         actions.update(s.action for s in track.strips)
@@ -216,8 +220,6 @@ def write_curves(obj, plans, overrides=None):
     overrides = {k: r for k, r in (overrides or {}).items() if any(p.key == k for p in plans)}
     data = key.animation_data or key.animation_data_create()
     _remove_rovis(key)
-    if data.action is not None and is_rovis(data.action):
-        data.action = None  # an older RoVis left its action active
     if data.action is not None and set(curves(data.action)) & set(overrides):
         _push_down(data)
     first = min((float(p.frames[0]) for p in plans if len(p.frames)), default=bpy.context.scene.frame_start)
@@ -243,8 +245,6 @@ def remove_curves(obj):
         return
     data = key.animation_data
     _remove_rovis(key)
-    if data.action is not None and is_rovis(data.action):
-        data.action = None
     for track in list(data.nla_tracks):
         strips = list(track.strips)
         if len(strips) == 1 and strips[0].action is not None and strips[0].action.get(PUSHED):
@@ -288,15 +288,14 @@ def _strip_value(strip, fcurve, frames, held):
 
 
 def _blend(lower, values, weight, mode):
-    if mode == "REPLACE":
-        return lower + weight * (values - lower)
+    """A layer's `values` over the `lower` result by its blend mode, at `weight`."""
     if mode in ("ADD", "COMBINE"):  # a shape key's default is 0: combine adds
         return lower + weight * values
     if mode == "SUBTRACT":
         return lower - weight * values
     if mode == "MULTIPLY":
         return lower * (1.0 - weight + weight * values)
-    return lower + weight * (values - lower)
+    return lower + weight * (values - lower)  # REPLACE
 
 
 def key_weights(obj, names, frames):

@@ -52,6 +52,7 @@ def keyed_meshes(objects):
 
 
 def key_coordinates(block):
+    """A shape key's positions as an (n, 3) float32 array."""
     co = np.empty(len(block.data) * 3, dtype=np.float32)
     block.data.foreach_get("co", co)
     return co.reshape(-1, 3)
@@ -59,30 +60,24 @@ def key_coordinates(block):
 
 def rig_keys(meshes):
     """A mapping.RigKeys of the meshes: every key's largest vertex offset from its relative key,
-    and the offsets themselves on demand (for measuring how far a preset opens the mouth)."""
-    names, motion, bases = {}, {}, {}
+    in world scale (a rig imported at 0.01 must be judged in metres), and the offsets themselves
+    on demand (for measuring how far a preset opens the mouth)."""
+    names, motion, by_name, scales = {}, {}, {}, {}
     for obj in meshes:
         blocks = obj.data.shape_keys.key_blocks
-        names[obj.name] = [b.name for b in blocks[1:]]
-        cache = {}
+        names[obj.name], by_name[obj.name] = [b.name for b in blocks[1:]], obj
+        scales[obj.name] = scale = float(np.mean(obj.matrix_world.to_scale()))
+        relatives = {}
         for block in blocks[1:]:
-            relative = block.relative_key
-            if relative.name not in cache:
-                cache[relative.name] = key_coordinates(relative)
-            delta = key_coordinates(block) - cache[relative.name]
-            motion[(obj.name, block.name)] = float(np.sqrt((delta * delta).sum(axis=1)).max()) if len(delta) else 0.0
-        bases[obj.name] = obj
+            if block.relative_key.name not in relatives:
+                relatives[block.relative_key.name] = key_coordinates(block.relative_key)
+            delta = key_coordinates(block) - relatives[block.relative_key.name]
+            motion[(obj.name, block.name)] = scale * float(np.sqrt((delta * delta).sum(axis=1)).max()) if len(delta) else 0.0
 
     def offsets(obj_name, key):
-        block = bases[obj_name].data.shape_keys.key_blocks[key]
-        # World scale: a rig imported at 0.01 (centimetres) must be judged in metres.
-        scale = float(np.mean(bases[obj_name].matrix_world.to_scale()))
-        return scale * (key_coordinates(block) - key_coordinates(block.relative_key))
+        block = by_name[obj_name].data.shape_keys.key_blocks[key]
+        return scales[obj_name] * (key_coordinates(block) - key_coordinates(block.relative_key))
 
-    for obj in meshes:
-        scale = float(np.mean(obj.matrix_world.to_scale()))
-        for key in names[obj.name]:
-            motion[(obj.name, key)] *= scale
     return mapping.RigKeys(names, motion, offsets)
 
 

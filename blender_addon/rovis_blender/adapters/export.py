@@ -1,7 +1,7 @@
-"""glTF and FBX export of a RoVis character: every visible mesh of it with its skin and skeleton,
-its shape keys, RoVis's animation and the user's armature animation. Blender's exporters ignore a shape key's vertex-group mask, so the emotion masks are
-baked into the keys for the export and put back after it: the exported targets are what
-Blender shows. A file is written next to its destination and moved there only when complete."""
+"""glTF and FBX export of a RoVis character: every visible mesh of it with its skin and
+skeleton, its shape keys, RoVis's animation and the user's armature animation. Blender's
+exporters ignore a shape key's vertex-group mask, so the emotion masks are baked into the keys
+for the export and put back after it: the exported targets are what Blender shows. A file is written next to its destination and moved there only when complete."""
 import contextlib
 import math
 import os
@@ -14,6 +14,7 @@ import numpy as np
 
 from ..logic import gltf
 from . import animation, character
+from .character import key_coordinates
 from .vertex_groups import group_weights
 
 
@@ -25,13 +26,6 @@ def exported_objects(obj):
 
 def _meshes(objects):
     return [o for o in objects if o.type == "MESH"]
-
-
-def key_coordinates(block):
-    """A shape key's positions as an (n, 3) float32 array."""
-    co = np.empty(len(block.data) * 3, dtype=np.float32)
-    block.data.foreach_get("co", co)
-    return co.reshape(-1, 3)
 
 
 @contextlib.contextmanager

@@ -9,37 +9,39 @@ from . import animation, character
 from . import caption as caption_object
 
 
-def character_meshes(obj):
-    """The meshes with shape keys of `obj`'s character, or a MappingError saying there are none."""
-    meshes = character.keyed_meshes(character.character_objects(obj))
+def character_meshes(obj, objects=None):
+    """The meshes with shape keys of `obj`'s character (`objects`, if already gathered), or a
+    MappingError saying there are none."""
+    meshes = character.keyed_meshes(character.character_objects(obj) if objects is None else objects)
     if not meshes:
         raise mapping.MappingError(f"'{obj.name}' and its character have no shape keys for RoVis to animate; "
                                    f"add the RoVis head or a rig with visemes")
     return meshes
 
 
-def _table_rows(obj):
-    """The character's own mapping table: the rows of `obj`, else of another part that has some."""
-    for part in character.character_objects(obj):
+def _table_rows(objects):
+    """The character's own mapping table: the rows of its first part (the given object) that has some."""
+    for part in objects:
         rows = [(row.channel, row.key, row.weight, row.times, row.sealed) for row in getattr(part, "rovis_mapping", ())]
         if rows:
             return rows
     return []
 
 
-def choose_preset(obj, preset=None, channels=None, table=True):
-    """(preset, RigKeys, reason) for `obj`'s character: the character's own mapping table (unless
-    `table` is False); else `preset` by id; else its VRM expression table; else the preset its
-    keys fit best (by what they move, not only their names)."""
-    meshes = character_meshes(obj)
-    rig = character.rig_keys(meshes)
+def choose_preset(obj, preset=None, channels=None, use_table=True, objects=None):
+    """(preset, RigKeys, reason) for `obj`'s character (`objects`, if already gathered): the
+    character's own mapping table (unless `use_table` is False); else `preset` by id; else its
+    VRM expression table; else the preset its keys fit best (by what they move, not only their
+    names)."""
+    objects = character.character_objects(obj) if objects is None else objects
+    rig = character.rig_keys(character_meshes(obj, objects))
     presets = mapping.load_presets()
-    rows = _table_rows(obj) if table else []
+    rows = _table_rows(objects) if use_table else []
     if rows and preset is None:
         return mapping.custom_preset(rows, channels, rig), rig, "the character's own mapping table"
     if preset is not None:
         if preset == "vrm_table":
-            table, source = character.vrm_expressions(character.character_objects(obj))
+            table, source = character.vrm_expressions(objects)
             if not table:
                 raise mapping.MappingError(f"'{obj.name}' has no VRM expression table (import it with the VRM add-on, "
                                            f"or read it from the .vrm file)")
@@ -47,7 +49,7 @@ def choose_preset(obj, preset=None, channels=None, table=True):
         if preset not in presets:
             raise mapping.MappingError(f"unknown preset '{preset}'; use one of {', '.join([*presets, 'vrm_table'])}")
         return presets[preset], rig, "chosen"
-    table, source = character.vrm_expressions(character.character_objects(obj))
+    table, source = character.vrm_expressions(objects)
     if table:
         return mapping.vrm_table_preset(presets["vrm"], table, source), rig, source
     found = mapping.detect_preset(rig, presets)
@@ -75,14 +77,15 @@ def generate(obj, text, *, rate=1.0, syllables_per_second=0.0, model="paper", em
         raise ValueError(f"caption_display must be OVERLAY or OBJECT, not {caption_display!r}")
     tracks = core.animate(text, rate=rate, syllables_per_second=syllables_per_second, model=model,
                           emotion_intensity=emotion_intensity, blinks=blinks, seed=seed, timing=timing)
-    chosen, rig, reason = choose_preset(obj, preset, tracks.channels)
+    objects = character.character_objects(obj)  # gathered once: the scene is scanned for its armature's meshes
+    chosen, rig, reason = choose_preset(obj, preset, tracks.channels, objects=objects)
     mapped = mapping.resolve(chosen, tracks.channels, rig, on_missing, active=keyplan.active_channels(tracks))
     if not any(c.startswith("viseme.") for c in mapped.targets):
         raise mapping.MappingError(f"preset '{chosen.name}' finds no key on '{obj.name}' that moves the mouth; "
                                    f"pick another preset or fill the mapping table")
     plans = keyplan.plan_curves(tracks, mapped, settings, fit_samples=core.fit_samples)
     captions = caption.caption_timeline(tracks, text, caption_mode)
-    meshes = {m.name: m for m in character_meshes(obj)}
+    meshes = {m.name: m for m in character_meshes(obj, objects)}
     overrides = {}
     for name in mapped.meshes:
         ranges = animation.user_key_ranges(meshes[name].data.shape_keys)
@@ -118,7 +121,7 @@ def fill_mapping_table(obj, preset=None):
     """Copies a preset's mapping (the detected one by default) into the object's table, to edit."""
     core = native.require_core()
     channels = core.animate("mama").channels
-    chosen, rig, _reason = choose_preset(obj, preset, table=False)
+    chosen, rig, _reason = choose_preset(obj, preset, use_table=False)
     rows = [row for row in mapping.preset_rows(chosen, channels, rig) if rig.owners(row[1])]
     obj.rovis_mapping.clear()
     for channel, key, weight, times, sealed in rows:

@@ -40,7 +40,6 @@ class Preset:
     channels: dict  # channel -> {shape key: weight or {"weight", "times"}}
     identity: bool = False
     seal: dict = field(default_factory=dict)  # {"channel": closure channel, "keys": [lip-parting keys]}
-    source: str = ""  # where a preset built from a rig's own table came from
 
     def terms(self, channel):
         """[(shape key, Term)] that `channel` drives."""
@@ -229,8 +228,7 @@ def detect_preset(rig, presets):
     others = [f"{presets[p].name} {c['mouth_mm']:.1f} mm" for p, c in usable.items() if p != best]
     if others:
         reason += " (against " + ", ".join(others) + ")"
-    still = [pid for pid, c in candidates.items() if c["names"] > c["moving"] and pid == best]
-    if still:
+    if chosen["names"] > chosen["moving"]:
         reason += f"; {chosen['names'] - chosen['moving']} of its names move nothing"
     return Detection(best, reason, candidates)
 
@@ -365,7 +363,7 @@ def vrm_table_preset(vrm_preset, expressions, source):
     if vrm_preset.seal:  # the lip-parting expressions' keys
         keys = sorted({key for expression in vrm_preset.seal["keys"] for _m, key, _w in expressions.get(expression, ())})
         seal = {"channel": vrm_preset.seal["channel"], "keys": keys}
-    return Preset("vrm_table", f"VRM expressions ({source})", (), channels, seal=seal, source=source)
+    return Preset("vrm_table", f"VRM expressions ({source})", (), channels, seal=seal)
 
 
 def vrm_expressions_from_gltf(document):
