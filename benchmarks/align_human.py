@@ -25,6 +25,7 @@ sys.path.insert(0, HERE)
 from align_accuracy import proportional, speech_span  # noqa: E402
 
 SCORED = ("clear", "approx")
+WITHIN = 20  # ms: what a word's confidence promises for both of its edges
 
 
 def read_refs(path):
@@ -67,6 +68,63 @@ def errors(refs, words):
 def summary(ms):
     return float(np.median(ms)), float(np.percentile(ms, 90))
 
+def edge_rates(words, within=WITHIN):
+    """(edges within `within` ms + 1) / (edges + 2) per edge kind, as boundary_confidence.tsv has them."""
+    counts = {}
+    for w in words:
+        for kind, error in zip(w["kinds"], w["errors"]):
+            if error is not None:
+                hit, n = counts.get(kind, (0, 0))
+                counts[kind] = (hit + (error <= within), n + 1)
+    return {kind: ((hit + 1) / (n + 2), hit, n) for kind, (hit, n) in counts.items()}
+
+
+def table_rates():
+    rates = {}
+    with open(os.path.join(HERE, "..", "cpp_core", "data", "boundary_confidence.tsv"), encoding="utf-8") as f:
+        for line in f:
+            if line.strip() and not line.startswith("#"):
+                kind, rate = line.split("\t")[:2]
+                rates[kind] = float(rate)
+    return rates
+
+
+def confidence_report(words):
+    """How well a word's confidence predicts its error. A word's confidence is meant as the chance that
+    both of its edges lie within 20 ms of the hand annotation; each utterance is scored with edge
+    rates measured on the other utterances only (leave one out), so the check is not of a fit to
+    itself."""
+    print(f"align_human: edges within {WITHIN} ms by what placed them (all utterances; "
+          "boundary_confidence.tsv should say about the same):")
+    shipped = table_rates()
+    for kind, (rate, hit, n) in sorted(edge_rates(words).items()):
+        print(f"  {kind:9} {hit:3} of {n:3}: rate {rate:.2f} (the table: {shipped.get(kind, float('nan')):.2f})")
+    both = [w for w in words if None not in w["errors"]]
+    predicted, worst = [], []
+    for w in both:
+        others = edge_rates([v for v in words if v["utterance"] != w["utterance"]])
+        # The shipped confidence with the table's edge rates replaced by the other utterances'.
+        ratio = 1.0
+        for kind in w["kinds"]:
+            ratio *= others.get(kind, (shipped[kind],))[0] / shipped[kind]
+        predicted.append(min(1.0, w["confidence"] * ratio))
+        worst.append(max(w["errors"]))
+    predicted, worst = np.array(predicted), np.array(worst)
+    hit = worst <= WITHIN
+    print(f"align_human: {len(both)} words with both edges scored; confidence (leave one utterance out) against what happened:")
+    print(f"  {'confidence':>12} {'words':>5} {'mean':>5} {'both within 20 ms':>18} {'worst edge median':>18} {'p90':>5}")
+    for lo, hi in ((0.0, 0.7), (0.7, 0.85), (0.85, 0.93), (0.93, 1.01)):
+        band = (predicted >= lo) & (predicted < hi)
+        if band.any():
+            print(f"  {lo:5.2f}-{min(hi, 1.0):4.2f}   {band.sum():5} {predicted[band].mean():5.2f} {hit[band].mean():18.2f} "
+                  f"{np.median(worst[band]):15.0f} ms {np.percentile(worst[band], 90):5.0f}")
+    ranks = lambda v: np.argsort(np.argsort(v))
+    rho = float(np.corrcoef(ranks(predicted), ranks(worst))[0, 1])
+    brier = float(np.mean((predicted - hit) ** 2))
+    constant = float(np.mean((hit.mean() - hit) ** 2))
+    print(f"align_human: confidence against the worst edge's error: Spearman {rho:.2f} (negative: lower confidence, "
+          f"larger error); Brier score {brier:.3f} against {constant:.3f} for one constant confidence")
+
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -104,25 +162,21 @@ def main():
         everything += list(mine)
         baseline_all += list(base)
         for ref, w in zip(truth, result["words"]):
-            err = [abs(ref["start"] - w["start"])] if ref["qs"] in SCORED else []
-            err += [abs(ref["end"] - w["end"])] if ref["qe"] in SCORED else []
-            if err:
-                calibration.append((w["confidence"], 1000 * max(err)))
+            edges = w.get("edges", ["junction", "junction"])
+            calibration.append({"utterance": name, "confidence": w["confidence"], "kinds": edges,
+                                "errors": [1000 * abs(ref["start"] - w["start"]) if ref["qs"] in SCORED else None,
+                                           1000 * abs(ref["end"] - w["end"]) if ref["qe"] in SCORED else None]})
     m, p = summary(np.array(everything))
     bm, bp = summary(np.array(baseline_all))
     print(f"{'all':12} {m:7.1f} {p:6.1f}   {bm:15.1f} {bp:6.1f}  {len(everything):3}")
     print(f"align_human: median {m:.1f} ms, p90 {p:.1f} ms (goal 20 / 60); baseline {bm:.1f} / {bp:.1f}; "
           f"worse than the baseline on: {', '.join(worse) or 'none'}")
-    conf = np.array(calibration)
-    for lo, hi in ((0.0, 0.5), (0.5, 0.8), (0.8, 1.01)):
-        band = conf[(conf[:, 0] >= lo) & (conf[:, 0] < hi)]
-        if len(band):
-            print(f"align_human: words with confidence {lo:.1f}-{min(hi, 1.0):.1f}: {len(band)}, their worst boundary "
-                  f"median {np.median(band[:, 1]):.0f} ms, p90 {np.percentile(band[:, 1], 90):.0f} ms")
+    if args.method == "acoustic":
+        confidence_report(calibration)
 
-    # Near misses: one word of each referenced text swapped for another of the same length; its
-    # confidence must be the text's lowest, and low.
-    named = 0
+    # Near misses: one word of each referenced text swapped for another of the same length. Caught
+    # when the text is flagged, or when the word's confidence is the text's lowest.
+    caught = 0
     print("align_human: one word swapped (the word, its confidence, the lowest of the others):")
     for name in sorted(refs):
         with open(os.path.join(args.speech, name + ".txt"), encoding="utf-8") as f:
@@ -133,11 +187,12 @@ def main():
         result, _ = align(args.rovis, os.path.join(args.speech, name + ".flac"), " ".join(swapped), args.method)
         confidences = [w["confidence"] for w in result["words"]]
         others = min(c for i, c in enumerate(confidences) if i != at)
-        lowest = confidences[at] < others and confidences[at] < 0.1
-        named += lowest
+        flagged = any("does not seem to say this text" in d for d in result["diagnostics"])
+        lowest = confidences[at] < others
+        caught += flagged or lowest
         print(f"  {name}: {words[at]} -> {swapped[at]}: {confidences[at]:.3f}, others from {others:.3f}"
-              f"{'' if lowest else '  (NOT the lowest)'}")
-    print(f"align_human: the swapped word has the lowest confidence, below 0.1, in {named} of {len(refs)}")
+              f"{'  (the text flagged)' if flagged else '' if lowest else '  (NOT the lowest)'}")
+    print(f"align_human: a swapped word caught (the text flagged, or the word's confidence the lowest) in {caught} of {len(refs)}")
 
     # Wrong transcripts: each recording with the text of the one nearest in length.
     texts = {}

@@ -46,12 +46,19 @@ void declare_speech(py::module_& m) {
       .def_property_readonly("duration", [](const Timing& t) { return t.alignment.duration.count(); }, "seconds")
       .def_property_readonly("words", [](const Timing& t) {
         py::list out;
-        for (std::size_t w = 0; w < t.utterance.words.size(); ++w)
-          out.append(py::dict(py::arg("text") = to_utf8(t.utterance.script.word(t.utterance.script.tokens[t.utterance.words[w].token])),
-                              py::arg("start") = t.alignment.times.word_start[w].count(), py::arg("end") = t.alignment.times.word_end[w].count(),
-                              py::arg("confidence") = t.alignment.word_confidence[w]));
+        const bool edged = t.alignment.word_edges.size() == t.utterance.words.size();
+        for (std::size_t w = 0; w < t.utterance.words.size(); ++w) {
+          py::dict word(py::arg("text") = to_utf8(t.utterance.script.word(t.utterance.script.tokens[t.utterance.words[w].token])),
+                        py::arg("start") = t.alignment.times.word_start[w].count(), py::arg("end") = t.alignment.times.word_end[w].count(),
+                        py::arg("confidence") = t.alignment.word_confidence[w]);
+          if (edged)
+            word["edges"] = py::make_tuple(std::string(edge_name(t.alignment.word_edges[w].first)), std::string(edge_name(t.alignment.word_edges[w].second)));
+          out.append(std::move(word));
+        }
         return out;
-      }, "one dict per word: text (as spoken), start, end (s), confidence (0 guessed ... 1)")
+      }, "one dict per word: text (as spoken), start, end (s), confidence (0 guessed ... 1: from a recording, the chance that both "
+         "edges are within 20 ms of a hand annotation); from a recording also edges: what placed the start and the end "
+         "(\"landmark\", \"junction\" or \"pause\")")
       .def_property_readonly("phonemes", [](const Timing& t) {
         std::vector<std::tuple<std::string, double, double>> out;
         for (std::size_t p = 0; p < t.utterance.phonemes.size(); ++p)

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "rovis/speech/acoustic.hpp"
 #include "rovis/speech/align.hpp"
 #include "rovis/speech/labels.hpp"
+#include "rovis/speech/landmarks.hpp"
 #include "rovis/speech/sound.hpp"
 #include "rovis/speech/synthesis.hpp"
 #include "rovis/tracks/animation.hpp"
@@ -138,11 +140,153 @@ TEST(Alignment, FollowsAnotherVoiceAtAnotherSpeedWithinTheGoal) {
       if (method == AlignMethod::Warp) {
         for (double c : a.word_confidence) EXPECT_GT(c, 0.3) << "the right text for the sound";
       } else {  // a synthesized word may fit the English model poorly; the text as a whole fits
-        EXPECT_GT(std::accumulate(a.word_confidence.begin(), a.word_confidence.end(), 0.0) / static_cast<double>(a.word_confidence.size()), 0.7);
+        // (A word's confidence is the chance that both its edges are within 20 ms: 0.47 for a word
+        // between two pauses, 0.96 for one between two landmarks.)
+        EXPECT_GT(std::accumulate(a.word_confidence.begin(), a.word_confidence.end(), 0.0) / static_cast<double>(a.word_confidence.size()), 0.6);
       }
       // Phonemes stay inside their words and in order.
       for (std::size_t p = 1; p < u.phonemes.size(); ++p) EXPECT_GE(a.times.phonemes.start[p], a.times.phonemes.start[p - 1]);
     }
+  }
+}
+
+// Landmarks on sounds built to order, at 16 kHz: a vowel (harmonics of 120 Hz up to 4 kHz), the
+// silence of a voiceless closure, a burst, a sibilant's hiss (noise above 3 kHz).
+class Recording {
+ public:
+  Recording& vowel(int ms) {
+    for (int i = 0; i < ms * 16; ++i, ++t_) {
+      double x = 0.0;
+      for (int k = 1; k * 120 < 4000; ++k) x += std::sin(2.0 * 3.14159265358979 * 120.0 * k * static_cast<double>(t_) / 16000.0) / k;
+      push(0.15 * x);
+    }
+    return *this;
+  }
+  Recording& silence(int ms) {
+    for (int i = 0; i < ms * 16; ++i, ++t_) push(1e-4 * noise());
+    return *this;
+  }
+  Recording& burst(int ms) {
+    for (int i = 0; i < ms * 16; ++i, ++t_) push(0.3 * noise());
+    return *this;
+  }
+  Recording& hiss(int ms) {  // white noise differenced twice: its power rises with frequency
+    for (int i = 0; i < ms * 16; ++i, ++t_) {
+      const double x = noise();
+      push(0.1 * (x - 2 * last_[0] + last_[1]));
+      last_[1] = last_[0], last_[0] = x;
+    }
+    return *this;
+  }
+  const std::vector<std::int16_t>& samples() const { return samples_; }
+
+ private:
+  double noise() { return std::uniform_real_distribution<double>(-1.0, 1.0)(random_); }
+  void push(double x) { samples_.push_back(static_cast<std::int16_t>(std::lround(std::clamp(x, -1.0, 1.0) * 32767.0))); }
+  std::vector<std::int16_t> samples_;
+  std::mt19937 random_{7};
+  long t_ = 0;
+  double last_[2] = {0.0, 0.0};
+};
+
+WordEdges word(double start, double end, SoundClass first, SoundClass last, double shortest = 0.06) {
+  WordEdges w;
+  w.start = Seconds{start}, w.end = Seconds{end}, w.first = first, w.last = last, w.shortest = Seconds{shortest};
+  return w;
+}
+
+// A word ending in a vowel before one starting with a stop ends where the closure starts, even
+// when the decoder put the boundary 40 ms late; the next word's start follows it.
+TEST(Landmarks, AStopsClosureEndsTheWordBefore) {
+  Recording r;
+  r.vowel(300).silence(70).burst(10).vowel(220);
+  std::vector<WordEdges> words = {word(0.0, 0.34, SoundClass::Vowel, SoundClass::Vowel), word(0.34, 0.6, SoundClass::VoicelessStop, SoundClass::Vowel)};
+  EXPECT_TRUE(refine_at_landmarks(words, r.samples(), 16000).empty());
+  EXPECT_NEAR(words[0].end.count(), 0.300, 0.005);
+  EXPECT_EQ(words[1].start, words[0].end);
+  EXPECT_EQ(words[0].end_kind, EdgeKind::Landmark);
+  EXPECT_EQ(words[1].start_kind, EdgeKind::Landmark);
+  EXPECT_EQ(words[0].start_kind, EdgeKind::Pause) << "the recording's start";
+  EXPECT_EQ(words[1].end_kind, EdgeKind::Pause) << "the recording's end";
+}
+
+// A voiceless "closure" of 200 ms is a pause the decoder gave to the stop: the word before ends
+// where it starts, the next word starts at the burst, and the pause is returned.
+TEST(Landmarks, AClosureLongerThanAStopsIsAPause) {
+  Recording r;
+  r.vowel(300).silence(200).burst(10).vowel(200);
+  std::vector<WordEdges> words = {word(0.0, 0.32, SoundClass::Vowel, SoundClass::Vowel), word(0.32, 0.71, SoundClass::VoicelessStop, SoundClass::Vowel)};
+  const auto pauses = refine_at_landmarks(words, r.samples(), 16000);
+  EXPECT_NEAR(words[0].end.count(), 0.300, 0.005);
+  EXPECT_NEAR(words[1].start.count(), 0.500, 0.005);
+  ASSERT_EQ(pauses.size(), 1u);
+  EXPECT_EQ(pauses[0].first, words[0].end);
+  EXPECT_EQ(pauses[0].second, words[1].start);
+}
+
+// After a stop's release the next word (a vowel) starts where voicing starts; a sibilant starts
+// where its hiss does.
+TEST(Landmarks, VoicingAfterAReleaseAndASibilantsHissStartTheNextWord) {
+  Recording released;
+  released.vowel(200).silence(60).hiss(20).vowel(200);  // a release (20 ms of frication), then voicing
+  std::vector<WordEdges> words = {word(0.0, 0.25, SoundClass::Vowel, SoundClass::VoicelessStop), word(0.25, 0.47, SoundClass::Vowel, SoundClass::Vowel)};
+  refine_at_landmarks(words, released.samples(), 16000);
+  EXPECT_NEAR(words[0].end.count(), 0.280, 0.005);
+  EXPECT_EQ(words[0].end_kind, EdgeKind::Landmark);
+
+  Recording hissed;
+  hissed.vowel(300).hiss(150).vowel(100);
+  words = {word(0.0, 0.33, SoundClass::Vowel, SoundClass::Vowel), word(0.33, 0.55, SoundClass::Sibilant, SoundClass::Vowel)};
+  refine_at_landmarks(words, hissed.samples(), 16000);
+  EXPECT_NEAR(words[0].end.count(), 0.300, 0.005);
+  EXPECT_EQ(words[0].end_kind, EdgeKind::Landmark);
+}
+
+// A voiceless stop after a pause starts at its burst, not where the decoder ended the silence.
+TEST(Landmarks, AStopAfterAPauseStartsAtItsBurst) {
+  Recording r;
+  r.vowel(150).silence(250).burst(10).vowel(200);
+  std::vector<WordEdges> words = {word(0.0, 0.15, SoundClass::Vowel, SoundClass::Vowel), word(0.37, 0.61, SoundClass::VoicelessStop, SoundClass::Vowel)};
+  refine_at_landmarks(words, r.samples(), 16000);
+  EXPECT_NEAR(words[1].start.count(), 0.400, 0.005);
+  EXPECT_EQ(words[1].start_kind, EdgeKind::Landmark);
+  EXPECT_EQ(words[0].end_kind, EdgeKind::Pause);
+}
+
+// No landmark between two vowels: the decoder's boundary stays, a junction. And a landmark that
+// would leave a word less than its phones need is not taken.
+TEST(Landmarks, WithoutALandmarkOrRoomTheBoundaryStays) {
+  Recording flowing;
+  flowing.vowel(600);
+  std::vector<WordEdges> words = {word(0.0, 0.3, SoundClass::Vowel, SoundClass::Vowel), word(0.3, 0.6, SoundClass::Vowel, SoundClass::Vowel)};
+  refine_at_landmarks(words, flowing.samples(), 16000);
+  EXPECT_EQ(words[0].end, Seconds{0.3});
+  EXPECT_EQ(words[0].end_kind, EdgeKind::Junction);
+
+  Recording closed;
+  closed.vowel(300).silence(70).burst(10).vowel(220);
+  words = {word(0.0, 0.34, SoundClass::Vowel, SoundClass::Vowel, 0.33), word(0.34, 0.6, SoundClass::VoicelessStop, SoundClass::Vowel)};
+  refine_at_landmarks(words, closed.samples(), 16000);
+  EXPECT_EQ(words[0].end, Seconds{0.34}) << "the first word's phones need 330 ms";
+  EXPECT_EQ(words[0].end_kind, EdgeKind::Junction);
+}
+
+// The aligner says what placed each edge, and a word's confidence rests on it: a word between
+// two pauses is less sure than one between two landmarks, and none is promised more than both
+// its edges' rates.
+TEST(Alignment, EachEdgeSaysWhatPlacedIt) {
+  const Utterance u = phonemize("Mama pune apă, papa ia pâine.");
+  const Synthesis recording = synthesize(u, {"ro+f2", 150});
+  const Alignment a = align_recording(u, recording.sound);
+  ASSERT_EQ(a.method, "acoustic");
+  ASSERT_EQ(a.word_edges.size(), u.words.size());
+  EXPECT_EQ(a.word_edges.front().first, EdgeKind::Pause);
+  EXPECT_EQ(a.word_edges.back().second, EdgeKind::Pause);
+  EXPECT_EQ(a.word_edges[1].first, EdgeKind::Landmark) << "the burst of p in pune, after the silence the decoder put in its closure";
+  EXPECT_EQ(a.word_edges[3].first, EdgeKind::Landmark) << "papa, after the comma's pause";
+  for (double c : a.word_confidence) {
+    EXPECT_GT(c, 0.3);
+    EXPECT_LE(c, 0.98 * 0.98 + 1e-9);
   }
 }
 

@@ -42,6 +42,12 @@ def test_align_follows_a_recording_from_a_file_or_samples(tmp_path):
     assert errors[len(errors) // 2] <= 0.020 and errors[int(0.9 * (len(errors) - 1))] <= 0.100
     assert acoustic.diagnostics == []
     assert '"method":"acoustic"' in acoustic.to_json().replace(" ", "").replace("\n", "")
+    # Each word says what placed its edges, in Python and in the JSON, and its confidence is no
+    # more than those edges promise (boundary_confidence.tsv: a landmark 0.98).
+    kinds = {"landmark", "junction", "pause"}
+    assert all(set(w["edges"]) <= kinds and 0.0 < w["confidence"] <= 0.98 ** 2 + 1e-9 for w in acoustic.words)
+    assert acoustic.words[0]["edges"][0] == "pause" and "landmark" in {k for w in acoustic.words for k in w["edges"]}
+    assert [tuple(w["edges"]) for w in json.loads(acoustic.to_json())["words"]] == [w["edges"] for w in acoustic.words]
     with pytest.raises(ValueError, match="method must be"):
         rovis.align(samples, TEXT, rate=rate, method="guess")
 

@@ -68,6 +68,9 @@ std::string alignment_to_json(const Utterance& u, const Alignment& a) {
                      {"confidence", a.word_confidence[w]}, {"span", {u.words[w].source.begin, u.words[w].source.end}}});
   if (a.word_fit.size() == u.words.size())
     for (std::size_t w = 0; w < u.words.size(); ++w) words[w]["fit"] = a.word_fit[w];
+  if (a.word_edges.size() == u.words.size())
+    for (std::size_t w = 0; w < u.words.size(); ++w)
+      words[w]["edges"] = {std::string(edge_name(a.word_edges[w].first)), std::string(edge_name(a.word_edges[w].second))};
   j["words"] = words;
   nlohmann::ordered_json phonemes = nlohmann::ordered_json::array();
   for (std::size_t p = 0; p < u.phonemes.size(); ++p) {

@@ -23,6 +23,7 @@
 #include "rovis/core/error.hpp"
 #include "rovis/core/tsv.hpp"
 #include "rovis/speech/features.hpp"
+#include "rovis/speech/landmarks.hpp"
 
 #ifndef ROVIS_ACOUSTIC_MODEL_DIR
 #define ROVIS_ACOUSTIC_MODEL_DIR ""
@@ -39,12 +40,21 @@ constexpr double kFrame = 0.01;   // its frame shift
 constexpr double kBoundaryOffset = (410.0 / 2.0 - 160.0 / 2.0) / kRate;
 constexpr double kScoreScale = 1 << 10;
 
-const std::map<std::string, std::string, std::less<>>& phone_table() {
+struct AcousticPhones {
+  std::string phones;  // ARPAbet, space-separated
+  SoundClass kind;
+};
+
+const std::map<std::string, AcousticPhones, std::less<>>& phone_table() {
   static const auto table = [] {
-    std::map<std::string, std::string, std::less<>> out;
+    std::map<std::string, AcousticPhones, std::less<>> out;
     for (const TsvRow& row : parse_tsv(require_embedded_file("acoustic_phones.tsv"))) {
-      if (row.fields.size() < 2) throw DataError("acoustic_phones.tsv", row.line, "expected ipa <TAB> phones");
-      out.emplace(row.fields[0], row.fields[1]);
+      if (row.fields.size() < 3) throw DataError("acoustic_phones.tsv", row.line, "expected ipa <TAB> phones <TAB> class");
+      try {
+        out.emplace(row.fields[0], AcousticPhones{std::string(row.fields[1]), sound_class(row.fields[2])});
+      } catch (const Error& e) {
+        throw DataError("acoustic_phones.tsv", row.line, e.what());
+      }
     }
     return out;
   }();
@@ -203,7 +213,7 @@ std::vector<std::string> acoustic_pronunciations(const Utterance& u) {
       const auto found = table.find(base_of(u.phonemes[p].ipa));
       if (found == table.end()) continue;  // a sound the table lacks takes its neighbours' frames
       if (!phones.empty()) phones += ' ';
-      phones += found->second;
+      phones += found->second.phones;
     }
     out.push_back(std::move(phones));
   }
@@ -319,6 +329,47 @@ std::optional<AcousticAlignment> attempt(const Utterance& u, const std::vector<s
   return out;
 }
 
+// The decoder's boundaries moved onto the recording's landmarks (rovis/speech/landmarks.hpp).
+// The pauses are then the gaps between the words, with the silence before the first and after
+// the last as the decoder placed them.
+void place_on_landmarks(const Utterance& u, const std::vector<std::int16_t>& samples, AcousticAlignment& found) {
+  const auto& table = phone_table();
+  std::vector<std::size_t> spoken;
+  std::vector<WordEdges> edges;
+  for (std::size_t w = 0; w < u.words.size(); ++w) {
+    WordEdges e{found.words[w].start, found.words[w].end};
+    std::size_t phones = 0;
+    bool any = false;
+    for (std::uint32_t p = u.words[w].phonemes_begin; p < u.words[w].phonemes_end; ++p) {
+      const auto row = table.find(base_of(u.phonemes[p].ipa));
+      if (row == table.end()) continue;
+      if (!any) e.first = row->second.kind;
+      e.last = row->second.kind, any = true;
+      phones += 1 + static_cast<std::size_t>(std::count(row->second.phones.begin(), row->second.phones.end(), ' '));
+    }
+    if (!any) continue;  // a word without phones was not placed by the decoder
+    e.shortest = Seconds{0.03 * static_cast<double>(phones)};
+    spoken.push_back(w);
+    edges.push_back(e);
+  }
+  if (edges.empty()) return;
+  const Seconds first_start = edges.front().start, last_end = edges.back().end;
+  refine_at_landmarks(edges, samples, kRate);
+  std::vector<std::pair<Seconds, Seconds>> pauses;
+  constexpr Seconds kTouching{1e-6};
+  for (const auto& [s0, s1] : found.silences)  // the one touching the first word follows its start
+    if (s1 <= first_start + kTouching) pauses.emplace_back(s0, s1 >= first_start - kTouching ? edges.front().start : s1);
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    AcousticWord& w = found.words[spoken[i]];
+    w.start = edges[i].start, w.end = edges[i].end;
+    w.start_kind = edges[i].start_kind, w.end_kind = edges[i].end_kind;
+    if (i + 1 < edges.size() && edges[i + 1].start > edges[i].end) pauses.emplace_back(edges[i].end, edges[i + 1].start);
+  }
+  for (const auto& [s0, s1] : found.silences)
+    if (s0 >= last_end - kTouching) pauses.emplace_back(s0 <= last_end + kTouching ? edges.back().end : s0, s1);
+  found.silences = std::move(pauses);
+}
+
 }  // namespace
 
 std::optional<AcousticAlignment> align_acoustic(const Utterance& u, const Sound& recording, const std::filesystem::path& model) {
@@ -347,6 +398,7 @@ std::optional<AcousticAlignment> align_acoustic(const Utterance& u, const Sound&
       loud += std::max(Seconds{0.0}, (s1 - s0) - covered);
     }
     found->noise = std::max(found->noise, loud);
+    place_on_landmarks(u, samples, *found);
   }
   return found;
 }

@@ -4,9 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <map>
 #include <numeric>
 #include <string>
 
+#include "rovis/core/tsv.hpp"
 #include "rovis/speech/acoustic.hpp"
 #include "rovis/speech/dtw.hpp"
 #include "rovis/speech/features.hpp"
@@ -161,20 +164,43 @@ Alignment warp_alignment(const Utterance& u, const Sound& recording, const Align
   return out;
 }
 
-// Calibrated on the development recordings (docs/audio.md, benchmarks/align_human.py). A word
-// the recording says fits its phones at -1 to -5 nats a frame (the worst of 63 was -5.1, and its
-// boundaries were as good as the rest); a word it does not say falls to -8 and below (-11 for a
-// substituted word). A whole text that matches fits at -1.6 to -2.8; another sentence of the
-// same length needed the wide search, or fitted at -5.7.
-constexpr double kConfidentFit = -6.0;  // nats a frame: confidence 0.5 here
-constexpr double kFitSpread = 0.6;      // the logistic's width: -5 gives 0.84, -7 gives 0.16
+// Calibrated on the development recordings (docs/audio.md, benchmarks/align_human.py). A whole
+// text that matches fits at -1.6 to -3.1 nats a frame; another sentence of the same length
+// needed the wide search, or fitted at -5.7.
 // A whole text fitting worse than this is not what was said: nearer the wrong texts (-5.7) than
-// the right ones (-2.8), since other speakers and rooms than the development speaker's fit worse.
+// the right ones, since other speakers and rooms than the development speaker's fit worse.
 constexpr double kWrongText = -4.5;
+constexpr double kTextSpread = 0.3;  // the text's part of each confidence: 0.5 at kWrongText, 0.02 at -5.7
+// A word's own fit is a few frames' worth, noisy for a short word (the 236 words of the 26
+// development recordings fit at -1 to -9.6, the worst all under 210 ms: au, are, trei). It is
+// pulled toward the text's fit as if 20 frames of the text's were added; then the words said
+// fit at -5.3 and above, and a word swapped for another of the same length at -5.4 to -6.5.
+constexpr double kFitPrior = 20.0;      // frames
+constexpr double kConfidentFit = -6.5;  // nats a frame: the word's part 0.5 here
+constexpr double kFitSpread = 0.4;      // -5.3 gives 0.95, -7 gives 0.22
 constexpr double kWrongWord = 0.1;      // a word below this confidence is named in the diagnostic
 // Speech the text lacks: loud time on silence or noise beyond a second and a tenth of the
 // recording (breaths, and a synthesizer's weak vowels before pauses, stay under it).
 Seconds untranscribed_limit(const Sound& recording) { return std::max(Seconds{1.0}, Seconds{0.1 * recording.seconds()}); }
+
+// The chance that an edge of each kind lies within 20 ms of a hand annotation (boundary_confidence.tsv).
+double edge_rate(EdgeKind kind) {
+  static const auto rates = [] {
+    std::map<std::string, double, std::less<>> out;
+    for (const TsvRow& row : parse_tsv(require_embedded_file("boundary_confidence.tsv"))) {
+      if (row.fields.size() < 2) throw DataError("boundary_confidence.tsv", row.line, "expected kind <TAB> rate");
+      const double rate = std::strtod(std::string(row.fields[1]).c_str(), nullptr);
+      if (!(rate > 0.0 && rate <= 1.0)) throw DataError("boundary_confidence.tsv", row.line, "a rate must lie in (0, 1]");
+      out.emplace(std::string(row.fields[0]), rate);
+    }
+    return out;
+  }();
+  const auto found = rates.find(edge_name(kind));
+  if (found == rates.end()) throw DataError("boundary_confidence.tsv", 0, "no rate for the edge kind '" + std::string(edge_name(kind)) + "'");
+  return found->second;
+}
+
+double logistic(double x) { return 1.0 / (1.0 + std::exp(-x)); }
 
 std::string fixed(double x, int decimals) {
   char out[32];
@@ -209,8 +235,17 @@ Alignment align_recording(const Utterance& u, const Sound& recording, const Alig
       out.silences.clear();
       for (const auto& [s0, s1] : acoustic->silences)
         if (s1 - s0 >= settings.shortest_pause) out.silences.emplace_back(s0, s1);
-      for (std::size_t w = 0; w < u.words.size(); ++w)
-        out.word_confidence[w] = 1.0 / (1.0 + std::exp(-(acoustic->words[w].fit - kConfidentFit) / kFitSpread));
+      // The chance that both edges are within 20 ms of a hand annotation, for sounds that are the
+      // words' own, in a text that is what was said.
+      const double text_part = logistic((acoustic->fit - kWrongText) / kTextSpread);
+      for (std::size_t w = 0; w < u.words.size(); ++w) {
+        const AcousticWord& word = acoustic->words[w];
+        const double frames = (word.end - word.start).count() / 0.01;
+        const double evidence = (frames * word.fit + kFitPrior * acoustic->fit) / (frames + kFitPrior);
+        out.word_edges.emplace_back(word.start_kind, word.end_kind);
+        out.word_confidence[w] = edge_rate(word.start_kind) * edge_rate(word.end_kind) *
+                                 logistic((evidence - kConfidentFit) / kFitSpread) * text_part;
+      }
       std::string doubtful;
       for (std::size_t w = 0; w < u.words.size(); ++w)
         if (out.word_confidence[w] < kWrongWord) doubtful += (doubtful.empty() ? "" : ", ") + labels[w].text;

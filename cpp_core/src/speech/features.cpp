@@ -39,13 +39,12 @@ struct FftwFree {
   void operator()(void* p) const { fftwf_free(p); }
 };
 
-// FFTW's planner is not thread-safe; its plans, once made, are.
-std::mutex& planner_lock() {
+}  // namespace
+
+std::mutex& fftw_planner_lock() {
   static std::mutex lock;
   return lock;
 }
-
-}  // namespace
 
 Features speech_features(const Sound& sound) {
   if (sound.rate != kAnalysisRate) throw Error("features need " + std::to_string(kAnalysisRate) + " Hz sound, not " + std::to_string(sound.rate));
@@ -63,7 +62,7 @@ Features speech_features(const Sound& sound) {
   std::unique_ptr<fftwf_complex, FftwFree> spectrum(static_cast<fftwf_complex*>(fftwf_malloc(sizeof(fftwf_complex) * kBins)));
   fftwf_plan plan;
   {
-    const std::lock_guard<std::mutex> hold(planner_lock());
+    const std::lock_guard<std::mutex> hold(fftw_planner_lock());
     plan = fftwf_plan_dft_r2c_1d(static_cast<int>(kFft), in.get(), spectrum.get(), FFTW_ESTIMATE);
   }
   std::vector<double> log_mel(kMel);
@@ -100,7 +99,7 @@ Features speech_features(const Sound& sound) {
     }
   }
   {
-    const std::lock_guard<std::mutex> hold(planner_lock());
+    const std::lock_guard<std::mutex> hold(fftw_planner_lock());
     fftwf_destroy_plan(plan);
   }
   // Cepstra and their deltas (regression over +-2 frames), each normalized to mean 0, variance 1.

@@ -13,6 +13,7 @@
 
 #include "rovis/core/time.hpp"
 #include "rovis/phonology/phonemize.hpp"
+#include "rovis/speech/landmarks.hpp"
 #include "rovis/speech/sound.hpp"
 
 namespace rovis {
@@ -22,6 +23,7 @@ struct AcousticWord {
   // Mean per frame of log p(frame | the word's state) - log p(frame | the best state of any phone),
   // in nats: 0 where the word's phones are the best explanation, below 0 where others fit better.
   double fit = 0.0;
+  EdgeKind start_kind = EdgeKind::Junction, end_kind = EdgeKind::Junction;  // what placed each edge
 };
 
 struct AcousticAlignment {
@@ -41,7 +43,8 @@ std::filesystem::path default_acoustic_model();
 // The phones (ARPAbet, space-separated) of each word of `u`; an empty string for a word with none.
 std::vector<std::string> acoustic_pronunciations(const Utterance& u);
 
-// Aligns the utterance's words to `recording` (any rate: resampled to 16 kHz). When the default
+// Aligns the utterance's words to `recording` (any rate: resampled to 16 kHz), then moves their
+// boundaries onto the recording's landmarks. When the default
 // search loses the text's path it tries again with wide beams (`strained`). Returns nothing when
 // even that cannot place every word in order: the text does not fit the recording.
 // Throws rovis::Error when the model cannot be loaded or the utterance has no words.

@@ -14,6 +14,7 @@
 
 #include "rovis/core/error.hpp"
 #include "rovis/phonology/phonemize.hpp"
+#include "rovis/speech/landmarks.hpp"
 #include "rovis/speech/sound.hpp"
 #include "rovis/speech/synthesis.hpp"
 
@@ -38,6 +39,7 @@ struct Alignment {
   std::string method;                    // "acoustic" or "warp": what placed the words
   double fit = std::nan("");             // acoustic: the words' mean fit per frame (AcousticWord::fit)
   std::vector<double> word_fit;          // acoustic: each word's
+  std::vector<std::pair<EdgeKind, EdgeKind>> word_edges;  // acoustic: what placed each word's start and end
 };
 
 // Throws rovis::Error for a sound with no speech in it or an utterance with no words.

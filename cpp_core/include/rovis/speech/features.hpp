@@ -3,6 +3,7 @@
 // deltas, normalized per sound so that a microphone's colour and level cancel; frame energy for
 // finding silences.
 #include <cstddef>
+#include <mutex>
 #include <utility>
 #include <vector>
 
@@ -30,5 +31,9 @@ std::vector<std::pair<Seconds, Seconds>> silences(const Features& features, Seco
 // The first and last frame of speech (the first frame louder than the silence threshold), or
 // an empty range (first > last) for a sound with no speech in it.
 std::pair<std::size_t, std::size_t> speech_span(const Features& features);
+
+// FFTW's planner is not thread-safe (its plans, once made, are): every plan is made and destroyed
+// under this lock.
+std::mutex& fftw_planner_lock();
 
 }  // namespace rovis
