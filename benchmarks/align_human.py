@@ -169,7 +169,7 @@ def main():
     m, p = summary(np.array(everything))
     bm, bp = summary(np.array(baseline_all))
     print(f"{'all':12} {m:7.1f} {p:6.1f}   {bm:15.1f} {bp:6.1f}  {len(everything):3}")
-    print(f"align_human: median {m:.1f} ms, p90 {p:.1f} ms (goal 20 / 60); baseline {bm:.1f} / {bp:.1f}; "
+    print(f"align_human: median {m:.1f} ms, p90 {p:.1f} ms (goal 20 / 60), worst {max(everything):.0f} ms; baseline {bm:.1f} / {bp:.1f}; "
           f"worse than the baseline on: {', '.join(worse) or 'none'}")
     if args.method == "acoustic":
         confidence_report(calibration)

@@ -101,15 +101,17 @@ void declare_speech(py::module_& m) {
       [](py::object audio, const std::string& text, int rate, const std::string& voice, const std::string& method, const std::string& model) {
         if (method != "acoustic" && method != "warp") throw py::value_error("method must be 'acoustic' or 'warp', not '" + method + "'");
         Utterance u = phonemize(text);
-        Sound sound = py::isinstance<py::str>(audio) || py::hasattr(audio, "__fspath__")
-                          ? read_sound(py::str(audio).cast<std::string>(), kAnalysisRate)
-                          : sound_of(audio.cast<py::array_t<float, py::array::c_style | py::array::forcecast>>(), rate);
         AlignSettings settings;
         settings.voice.voice = voice;
         settings.method = method == "acoustic" ? AlignMethod::Acoustic : AlignMethod::Warp;
         settings.acoustic_model = model;
         Alignment a;
-        {
+        if (py::isinstance<py::str>(audio) || py::hasattr(audio, "__fspath__")) {
+          const std::filesystem::path path = py::str(audio).cast<std::string>();
+          py::gil_scoped_release release;
+          a = align_recording(u, path, settings);  // streamed
+        } else {
+          const Sound sound = sound_of(audio.cast<py::array_t<float, py::array::c_style | py::array::forcecast>>(), rate);
           py::gil_scoped_release release;
           a = align_recording(u, sound, settings);
         }

@@ -67,7 +67,7 @@ else()  # 5.x: one library, ps_config_t
   target_link_libraries(rovis_asr INTERFACE "${ROVIS_POCKETSPHINX_LIBRARY}")
 endif()
 rovis_stage_library(speech SOURCES src/speech/sound.cpp src/speech/synthesis.cpp src/speech/features.cpp
-  src/speech/dtw.cpp src/speech/align.cpp src/speech/labels.cpp src/speech/acoustic.cpp src/speech/landmarks.cpp
+  src/speech/dtw.cpp src/speech/align.cpp src/speech/labels.cpp src/speech/acoustic.cpp src/speech/landmarks.cpp src/speech/samples.cpp
   LINKS rovis::tracks PRIVATE_LINKS PkgConfig::ROVIS_AUDIO rovis_asr nlohmann_json::nlohmann_json)
 set_source_files_properties(src/speech/acoustic.cpp PROPERTIES
   COMPILE_DEFINITIONS "ROVIS_ACOUSTIC_MODEL_DIR=\"${ROVIS_ACOUSTIC_MODEL_DIR}\"")

@@ -93,12 +93,12 @@ int align_command(int argc, char** argv) {
   if (o.words.size() < 2) throw std::invalid_argument("usage: rovis align VOICE.wav TEXT [--json F] [--textgrid F] [--labels F] [--tracks F] [--method acoustic|warp] [--model DIR]");
   if (o.wav) throw std::invalid_argument("--wav is for rovis speak: align reads the recording");
   const Utterance u = phonemize(joined(o.words, 1));
-  const Sound recording = read_sound(o.words[0], kAnalysisRate);  // the aligners' rate, resampled as it is read
   AlignSettings settings;
   settings.voice = o.voice;
   settings.method = o.method;
   if (o.model) settings.acoustic_model = *o.model;
-  return write_outputs(o, u, align_recording(u, recording, settings), nullptr);
+  // The file is streamed, not read whole (an hour's recording takes a minute's memory).
+  return write_outputs(o, u, align_recording(u, std::filesystem::path(o.words[0]), settings), nullptr);
 }
 
 }  // namespace rovis::cli

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -18,6 +19,7 @@
 #include "rovis/speech/align.hpp"
 #include "rovis/speech/labels.hpp"
 #include "rovis/speech/landmarks.hpp"
+#include "rovis/speech/samples.hpp"
 #include "rovis/speech/sound.hpp"
 #include "rovis/speech/synthesis.hpp"
 #include "rovis/tracks/animation.hpp"
@@ -178,12 +180,13 @@ class Recording {
     }
     return *this;
   }
-  const std::vector<std::int16_t>& samples() const { return samples_; }
+  MemorySamples& source() { return source_.emplace(samples_, 16000); }
 
  private:
   double noise() { return std::uniform_real_distribution<double>(-1.0, 1.0)(random_); }
   void push(double x) { samples_.push_back(static_cast<std::int16_t>(std::lround(std::clamp(x, -1.0, 1.0) * 32767.0))); }
   std::vector<std::int16_t> samples_;
+  std::optional<MemorySamples> source_;
   std::mt19937 random_{7};
   long t_ = 0;
   double last_[2] = {0.0, 0.0};
@@ -201,7 +204,7 @@ TEST(Landmarks, AStopsClosureEndsTheWordBefore) {
   Recording r;
   r.vowel(300).silence(70).burst(10).vowel(220);
   std::vector<WordEdges> words = {word(0.0, 0.34, SoundClass::Vowel, SoundClass::Vowel), word(0.34, 0.6, SoundClass::VoicelessStop, SoundClass::Vowel)};
-  EXPECT_TRUE(refine_at_landmarks(words, r.samples(), 16000).empty());
+  EXPECT_TRUE(refine_at_landmarks(words, r.source()).empty());
   EXPECT_NEAR(words[0].end.count(), 0.300, 0.005);
   EXPECT_EQ(words[1].start, words[0].end);
   EXPECT_EQ(words[0].end_kind, EdgeKind::Landmark);
@@ -216,7 +219,7 @@ TEST(Landmarks, AClosureLongerThanAStopsIsAPause) {
   Recording r;
   r.vowel(300).silence(200).burst(10).vowel(200);
   std::vector<WordEdges> words = {word(0.0, 0.32, SoundClass::Vowel, SoundClass::Vowel), word(0.32, 0.71, SoundClass::VoicelessStop, SoundClass::Vowel)};
-  const auto pauses = refine_at_landmarks(words, r.samples(), 16000);
+  const auto pauses = refine_at_landmarks(words, r.source());
   EXPECT_NEAR(words[0].end.count(), 0.300, 0.005);
   EXPECT_NEAR(words[1].start.count(), 0.500, 0.005);
   ASSERT_EQ(pauses.size(), 1u);
@@ -230,14 +233,14 @@ TEST(Landmarks, VoicingAfterAReleaseAndASibilantsHissStartTheNextWord) {
   Recording released;
   released.vowel(200).silence(60).hiss(20).vowel(200);  // a release (20 ms of frication), then voicing
   std::vector<WordEdges> words = {word(0.0, 0.25, SoundClass::Vowel, SoundClass::VoicelessStop), word(0.25, 0.47, SoundClass::Vowel, SoundClass::Vowel)};
-  refine_at_landmarks(words, released.samples(), 16000);
+  refine_at_landmarks(words, released.source());
   EXPECT_NEAR(words[0].end.count(), 0.280, 0.005);
   EXPECT_EQ(words[0].end_kind, EdgeKind::Landmark);
 
   Recording hissed;
   hissed.vowel(300).hiss(150).vowel(100);
   words = {word(0.0, 0.33, SoundClass::Vowel, SoundClass::Vowel), word(0.33, 0.55, SoundClass::Sibilant, SoundClass::Vowel)};
-  refine_at_landmarks(words, hissed.samples(), 16000);
+  refine_at_landmarks(words, hissed.source());
   EXPECT_NEAR(words[0].end.count(), 0.300, 0.005);
   EXPECT_EQ(words[0].end_kind, EdgeKind::Landmark);
 }
@@ -247,7 +250,7 @@ TEST(Landmarks, AStopAfterAPauseStartsAtItsBurst) {
   Recording r;
   r.vowel(150).silence(250).burst(10).vowel(200);
   std::vector<WordEdges> words = {word(0.0, 0.15, SoundClass::Vowel, SoundClass::Vowel), word(0.37, 0.61, SoundClass::VoicelessStop, SoundClass::Vowel)};
-  refine_at_landmarks(words, r.samples(), 16000);
+  refine_at_landmarks(words, r.source());
   EXPECT_NEAR(words[1].start.count(), 0.400, 0.005);
   EXPECT_EQ(words[1].start_kind, EdgeKind::Landmark);
   EXPECT_EQ(words[0].end_kind, EdgeKind::Pause);
@@ -259,14 +262,14 @@ TEST(Landmarks, WithoutALandmarkOrRoomTheBoundaryStays) {
   Recording flowing;
   flowing.vowel(600);
   std::vector<WordEdges> words = {word(0.0, 0.3, SoundClass::Vowel, SoundClass::Vowel), word(0.3, 0.6, SoundClass::Vowel, SoundClass::Vowel)};
-  refine_at_landmarks(words, flowing.samples(), 16000);
+  refine_at_landmarks(words, flowing.source());
   EXPECT_EQ(words[0].end, Seconds{0.3});
   EXPECT_EQ(words[0].end_kind, EdgeKind::Junction);
 
   Recording closed;
   closed.vowel(300).silence(70).burst(10).vowel(220);
   words = {word(0.0, 0.34, SoundClass::Vowel, SoundClass::Vowel, 0.33), word(0.34, 0.6, SoundClass::VoicelessStop, SoundClass::Vowel)};
-  refine_at_landmarks(words, closed.samples(), 16000);
+  refine_at_landmarks(words, closed.source());
   EXPECT_EQ(words[0].end, Seconds{0.34}) << "the first word's phones need 330 ms";
   EXPECT_EQ(words[0].end_kind, EdgeKind::Junction);
 }
@@ -326,6 +329,32 @@ TEST(Alignment, ALongRecordingIsAlignedWindowByWindow) {
   const std::vector<double> errors = boundary_errors(recording.times, a.times);
   EXPECT_LE(percentile(errors, 0.5), 0.020);
   for (std::size_t w = 1; w < u.words.size(); ++w) EXPECT_GE(a.times.word_start[w], a.times.word_end[w - 1]) << "in order at word " << w;
+  // From its file the recording is streamed, a stretch at a time, to the same words and edges.
+  write_wav(scratch("long.wav"), recording.sound);
+  const Alignment streamed = align_recording(u, scratch("long.wav"));
+  ASSERT_EQ(streamed.method, "acoustic");
+  const Alignment whole = align_recording(u, read_sound(scratch("long.wav"), kAnalysisRate));
+  for (std::size_t w = 0; w < u.words.size(); ++w) {
+    EXPECT_EQ(streamed.times.word_start[w], whole.times.word_start[w]) << "word " << w;
+    EXPECT_EQ(streamed.times.word_end[w], whole.times.word_end[w]) << "word " << w;
+    EXPECT_EQ(streamed.word_edges[w], whole.word_edges[w]) << "word " << w;
+  }
+  EXPECT_NEAR(streamed.duration.count(), recording.sound.seconds(), 0.01);
+}
+
+// A file's samples fetched a stretch at a time are the samples read whole: forward, skipping
+// ahead, back again (the file is read from its start once more), and past the end.
+TEST(Sound, AStreamedFileGivesTheSamplesOfTheWholeFile) {
+  std::vector<float> chirp(16000 * 5);
+  for (std::size_t i = 0; i < chirp.size(); ++i) chirp[i] = 0.4f * static_cast<float>(std::sin(0.0004 * static_cast<double>(i) * static_cast<double>(i) / 16000.0));
+  write_pcm16(scratch("chirp.wav"), 16000, chirp);
+  MemorySamples whole(read_sound(scratch("chirp.wav"), 16000));
+  StreamedSamples streamed(scratch("chirp.wav"), 16000);
+  for (const auto& [first, last] : std::vector<std::pair<std::size_t, std::size_t>>{
+           {0, 100}, {50, 9000}, {8000, 8000}, {30000, 47000}, {1000, 2000}, {79000, 90000}, {100000, 100010}})
+    EXPECT_EQ(streamed.fetch(first, last), whole.fetch(first, last)) << first << "-" << last;
+  EXPECT_EQ(whole.fetch(79000, 90000).size(), 1000u) << "the sound's end cuts the stretch short";
+  EXPECT_THROW(StreamedSamples(scratch("missing.wav"), 16000), Error);
 }
 
 TEST(Alignment, ALongerSilenceInTheRecordingBecomesAPause) {
@@ -505,6 +534,31 @@ TEST(Labels, WordAndPhraseTimesFitTheUtterance) {
   const Tracks t = animate(u, phrase.times.phonemes);
   EXPECT_DOUBLE_EQ(t.words.front().start.count(), 1.0);
   EXPECT_NEAR(t.words.back().end.count(), 3.0, 1e-9);
+}
+
+// Thousands of word labels, one a word as an aligner writes them, with a typo and a missing word
+// in the middle: the words that match at either end are taken as they stand, and the middle is
+// matched as any labels are.
+TEST(Labels, ALongListOfWordLabelsIsMatchedAroundItsDifferences) {
+  std::string text;
+  for (int i = 0; i < 400; ++i) text += "Ana are mere și pere. ";
+  const Utterance u = phonemize(text);
+  const std::size_t n = u.words.size(), typo = n / 3 - n / 3 % 5 + 2;  // a "mere"
+  std::vector<Label> labels;
+  for (std::size_t w = 0; w < n; ++w) {
+    if (w == n / 2) continue;  // no label: its neighbours' gap times it
+    std::string word = to_utf8(u.script.word(u.script.tokens[u.words[w].token]));
+    if (w == typo) word = "meer";  // a typo: the same first two letters
+    labels.push_back({Seconds{0.3 * static_cast<double>(w)}, Seconds{0.3 * static_cast<double>(w) + 0.25}, word});
+  }
+  const Alignment a = timing_from_labels(u, labels);
+  for (std::size_t w = 0; w < n; ++w) {
+    if (w == n / 2) continue;
+    ASSERT_DOUBLE_EQ(a.times.word_start[w].count(), 0.3 * static_cast<double>(w)) << "word " << w;
+  }
+  EXPECT_DOUBLE_EQ(a.word_confidence[typo], 1.0) << "the typo still times its word";
+  EXPECT_DOUBLE_EQ(a.word_confidence[n / 2], 0.0);
+  EXPECT_GE(a.times.word_start[n / 2], a.times.word_end[n / 2 - 1]);
 }
 
 // The Montreal Forced Aligner writes a words tier and a phones tier: the phones time RoVis's

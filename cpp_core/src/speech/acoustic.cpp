@@ -249,7 +249,7 @@ std::string word_name(std::size_t w) {
   return name;
 }
 
-std::optional<AcousticAlignment> attempt(const Utterance& u, const std::vector<std::int16_t>& samples, const std::filesystem::path& model,
+std::optional<AcousticAlignment> attempt(const Utterance& u, SampleSource& samples, std::size_t total_samples, const std::filesystem::path& model,
                                          bool wide, const std::vector<std::pair<Seconds, Seconds>>& quiet) {
   StarterDictionary dictionary;
   Decoder ps = load_decoder(model, dictionary.path(), wide);
@@ -266,7 +266,7 @@ std::optional<AcousticAlignment> attempt(const Utterance& u, const std::vector<s
   AcousticAlignment out;
   out.words.resize(u.words.size());
   std::vector<bool> placed(u.words.size(), false);
-  const double total = static_cast<double>(samples.size()) / kRate;
+  const double total = static_cast<double>(total_samples) / kRate;
   double fit_sum = 0.0;
   std::size_t fit_frames = 0, next = 0;  // next: the first word of `spoken` not yet placed
   double start = 0.0;
@@ -284,9 +284,8 @@ std::optional<AcousticAlignment> attempt(const Utterance& u, const std::vector<s
     if (!last) grammar += std::string(words - 1, ']');
     grammar += " <pause>;\n";
     if (add_grammar(ps.get(), "forced", grammar.c_str()) < 0) throw Error("the aligner's grammar could not be built");
-    const auto first_sample = static_cast<std::size_t>(start * kRate), last_sample = std::min(samples.size(), static_cast<std::size_t>(end * kRate));
-    const std::vector<std::int16_t> window(samples.begin() + static_cast<std::ptrdiff_t>(first_sample),
-                                           samples.begin() + static_cast<std::ptrdiff_t>(last_sample));
+    const auto first_sample = static_cast<std::size_t>(start * kRate), last_sample = std::min(total_samples, static_cast<std::size_t>(end * kRate));
+    const std::vector<std::int16_t> window = samples.fetch(first_sample, last_sample);
     const std::vector<Segment> path = decode(ps.get(), "forced", window);
     const auto frames = static_cast<std::size_t>(std::max(0, ps_get_n_frames(ps.get())));
     const Seconds offset{static_cast<double>(first_sample) / kRate};
@@ -332,7 +331,7 @@ std::optional<AcousticAlignment> attempt(const Utterance& u, const std::vector<s
 // The decoder's boundaries moved onto the recording's landmarks (rovis/speech/landmarks.hpp).
 // The pauses are then the gaps between the words, with the silence before the first and after
 // the last as the decoder placed them.
-void place_on_landmarks(const Utterance& u, const std::vector<std::int16_t>& samples, AcousticAlignment& found) {
+void place_on_landmarks(const Utterance& u, SampleSource& samples, AcousticAlignment& found) {
   const auto& table = phone_table();
   std::vector<std::size_t> spoken;
   std::vector<WordEdges> edges;
@@ -354,7 +353,7 @@ void place_on_landmarks(const Utterance& u, const std::vector<std::int16_t>& sam
   }
   if (edges.empty()) return;
   const Seconds first_start = edges.front().start, last_end = edges.back().end;
-  refine_at_landmarks(edges, samples, kRate);
+  refine_at_landmarks(edges, samples);
   std::vector<std::pair<Seconds, Seconds>> pauses;
   constexpr Seconds kTouching{1e-6};
   for (const auto& [s0, s1] : found.silences)  // the one touching the first word follows its start
@@ -370,25 +369,17 @@ void place_on_landmarks(const Utterance& u, const std::vector<std::int16_t>& sam
   found.silences = std::move(pauses);
 }
 
-}  // namespace
-
-std::optional<AcousticAlignment> align_acoustic(const Utterance& u, const Sound& recording, const std::filesystem::path& model) {
+std::optional<AcousticAlignment> align_samples(const Utterance& u, SampleSource& samples, const std::filesystem::path& model) {
   if (u.words.empty()) throw Error("the text has no words to align");
-  std::vector<std::int16_t> samples;
-  std::vector<std::pair<Seconds, Seconds>> quiet;
-  {
-    Sound storage;  // a copy only when the recording is not at the model's rate (an hour's is 230 MB)
-    const Sound& sound = recording.rate == kRate ? recording : (storage = resampled(recording, kRate));
-    samples.reserve(sound.samples.size());
-    std::transform(sound.samples.begin(), sound.samples.end(), std::back_inserter(samples),
-                   [](float x) { return static_cast<std::int16_t>(std::lround(std::clamp(x, -1.0f, 1.0f) * 32767.0f)); });
-    quiet = silences(speech_features(sound), Seconds{0.05});  // by energy: window cuts, and the check below
-  }
+  std::size_t total = 0;
+  const std::vector<std::pair<Seconds, Seconds>> quiet = silences(speech_energy(samples, total), Seconds{0.05});  // by energy: window cuts, and the check below
+  if (total == 0) throw Error("the recording has no speech in it: it is silent or empty");
   // A widened search also places a text that differs from the recording: the caller judges it by
   // its fit (`strained`).
-  std::optional<AcousticAlignment> found = attempt(u, samples, model, false, quiet);
-  if (!found) found = attempt(u, samples, model, true, quiet);
+  std::optional<AcousticAlignment> found = attempt(u, samples, total, model, false, quiet);
+  if (!found) found = attempt(u, samples, total, model, true, quiet);
   if (found) {
+    found->duration = Seconds{static_cast<double>(total) / kRate};
     // Speech the text leaves out lands on silence or noise: their time, less what the energy
     // detector finds quiet in it (a short text in a long recording puts its speech there).
     Seconds loud{0.0};
@@ -401,6 +392,19 @@ std::optional<AcousticAlignment> align_acoustic(const Utterance& u, const Sound&
     place_on_landmarks(u, samples, *found);
   }
   return found;
+}
+
+}  // namespace
+
+std::optional<AcousticAlignment> align_acoustic(const Utterance& u, const Sound& recording, const std::filesystem::path& model) {
+  // A resampled copy only when the recording is not at the model's rate; its 16-bit samples are held.
+  MemorySamples samples(recording.rate == kRate ? recording : resampled(recording, kRate));
+  return align_samples(u, samples, model);
+}
+
+std::optional<AcousticAlignment> align_acoustic(const Utterance& u, const std::filesystem::path& recording, const std::filesystem::path& model) {
+  StreamedSamples samples(recording, kRate);
+  return align_samples(u, samples, model);
 }
 
 }  // namespace rovis

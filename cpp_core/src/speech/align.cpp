@@ -181,7 +181,7 @@ constexpr double kFitSpread = 0.4;      // -5.3 gives 0.95, -7 gives 0.22
 constexpr double kWrongWord = 0.1;      // a word below this confidence is named in the diagnostic
 // Speech the text lacks: loud time on silence or noise beyond a second and a tenth of the
 // recording (breaths, and a synthesizer's weak vowels before pauses, stay under it).
-Seconds untranscribed_limit(const Sound& recording) { return std::max(Seconds{1.0}, Seconds{0.1 * recording.seconds()}); }
+Seconds untranscribed_limit_of(Seconds recording) { return std::max(Seconds{1.0}, 0.1 * recording); }
 
 // The chance that an edge of each kind lies within 20 ms of a hand annotation (boundary_confidence.tsv).
 double edge_rate(EdgeKind kind) {
@@ -208,70 +208,95 @@ std::string fixed(double x, int decimals) {
   return out;
 }
 
+// The acoustic aligner's result as an alignment, or nothing (with the reason in `notes`) when the
+// text does not fit the recording or no model is installed: then the warp times the words.
+// `run` aligns with a model's folder.
+template <typename RunAcoustic>
+std::optional<Alignment> acoustic_alignment(const Utterance& u, const AlignSettings& settings, RunAcoustic run, std::vector<Diagnostic>& notes) {
+  const std::filesystem::path model = settings.acoustic_model.empty() ? default_acoustic_model() : settings.acoustic_model;
+  if (model.empty()) {
+    notes.push_back({Diagnostic::Severity::Warning, "alignment: no acoustic model was found (install pocketsphinx-en-us or set "
+                     "ROVIS_ACOUSTIC_MODEL): aligned by time warping against a synthesized voice, less accurate on human voices", {}});
+    return std::nullopt;
+  }
+  const std::optional<AcousticAlignment> acoustic = run(model);
+  const Seconds untranscribed_limit = acoustic ? untranscribed_limit_of(acoustic->duration) : Seconds{0.0};
+  if (acoustic && (!acoustic->strained || acoustic->fit >= kWrongText) && acoustic->noise < untranscribed_limit) {
+    // A widened search's placement is kept only when it fits like a matching text; the noise
+    // model taking seconds of the recording means the text leaves speech out.
+    std::vector<Label> labels;
+    for (std::size_t w = 0; w < u.words.size(); ++w)
+      labels.push_back({acoustic->words[w].start, acoustic->words[w].end, to_utf8(u.script.word(u.script.tokens[u.words[w].token]))});
+    Alignment out = timing_from_labels(u, labels);
+    out.diagnostics.clear();  // every word has its label: nothing was guessed
+    out.method = "acoustic";
+    out.fit = acoustic->fit;
+    for (const AcousticWord& w : acoustic->words) out.word_fit.push_back(w.fit);
+    out.duration = acoustic->duration;
+    out.silences.clear();
+    for (const auto& [s0, s1] : acoustic->silences)
+      if (s1 - s0 >= settings.shortest_pause) out.silences.emplace_back(s0, s1);
+    // The chance that both edges are within 20 ms of a hand annotation, for sounds that are the
+    // words' own, in a text that is what was said.
+    const double text_part = logistic((acoustic->fit - kWrongText) / kTextSpread);
+    for (std::size_t w = 0; w < u.words.size(); ++w) {
+      const AcousticWord& word = acoustic->words[w];
+      const double frames = (word.end - word.start).count() / 0.01;
+      const double evidence = (frames * word.fit + kFitPrior * acoustic->fit) / (frames + kFitPrior);
+      out.word_edges.emplace_back(word.start_kind, word.end_kind);
+      out.word_confidence[w] = edge_rate(word.start_kind) * edge_rate(word.end_kind) *
+                               logistic((evidence - kConfidentFit) / kFitSpread) * text_part;
+    }
+    std::string doubtful;
+    for (std::size_t w = 0; w < u.words.size(); ++w)
+      if (out.word_confidence[w] < kWrongWord) doubtful += (doubtful.empty() ? "" : ", ") + labels[w].text;
+    // Single words of a long text may fit poorly (their confidence says so); only the text as a
+    // whole decides whether it is what was said.
+    if (acoustic->fit < kWrongText) {
+      std::string why = "its sounds fit the text's phones " + fixed(-acoustic->fit, 2) +
+                        " nats a frame worse than the best phones (a matching text stays within " + fixed(-kWrongText, 1) + ")";
+      if (!doubtful.empty()) why += "; the words that fit worst: " + doubtful;
+      out.diagnostics.push_back({Diagnostic::Severity::Warning, "alignment: the recording does not seem to say this text: " + why +
+                                 "; check the transcript", {}});
+    }
+    return out;
+  }
+  if (acoustic && acoustic->noise >= untranscribed_limit) {
+    notes.push_back({Diagnostic::Severity::Warning, "alignment: the recording does not seem to say this text: " + fixed(acoustic->noise.count(), 1) +
+                     " s of it fit none of the text's words; is the text missing words? (aligned by time warping instead)", {}});
+  } else if (acoustic) {
+    notes.push_back({Diagnostic::Severity::Warning, "alignment: the recording does not seem to say this text: only a widened search placed "
+                     "its words, and they fit " + fixed(-acoustic->fit, 2) + " nats a frame worse than the best phones; check the transcript "
+                     "(aligned by time warping instead)", {}});
+  } else {
+    notes.push_back({Diagnostic::Severity::Warning, "alignment: the recording does not seem to say this text: the acoustic model could not "
+                     "place its words in order; check the transcript (aligned by time warping instead)", {}});
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 Alignment align_recording(const Utterance& u, const Sound& recording, const AlignSettings& settings) {
   if (u.words.empty()) throw Error("the text has no words to align");
   if (recording.samples.empty()) throw Error("the recording has no speech in it: it is silent or empty");
   std::vector<Diagnostic> notes;
-  if (settings.method == AlignMethod::Acoustic) {
-    const std::filesystem::path model = settings.acoustic_model.empty() ? default_acoustic_model() : settings.acoustic_model;
-    if (model.empty()) {
-      notes.push_back({Diagnostic::Severity::Warning, "alignment: no acoustic model was found (install pocketsphinx-en-us or set "
-                       "ROVIS_ACOUSTIC_MODEL): aligned by time warping against a synthesized voice, less accurate on human voices", {}});
-    } else if (auto acoustic = align_acoustic(u, recording, model);
-               acoustic && (!acoustic->strained || acoustic->fit >= kWrongText) && acoustic->noise < untranscribed_limit(recording)) {
-      // A widened search's placement is kept only when it fits like a matching text; the noise
-      // model taking seconds of the recording means the text leaves speech out.
-      std::vector<Label> labels;
-      for (std::size_t w = 0; w < u.words.size(); ++w)
-        labels.push_back({acoustic->words[w].start, acoustic->words[w].end, to_utf8(u.script.word(u.script.tokens[u.words[w].token]))});
-      Alignment out = timing_from_labels(u, labels);
-      out.diagnostics.clear();  // every word has its label: nothing was guessed
-      out.method = "acoustic";
-      out.fit = acoustic->fit;
-      for (const AcousticWord& w : acoustic->words) out.word_fit.push_back(w.fit);
-      out.duration = Seconds{recording.seconds()};
-      out.silences.clear();
-      for (const auto& [s0, s1] : acoustic->silences)
-        if (s1 - s0 >= settings.shortest_pause) out.silences.emplace_back(s0, s1);
-      // The chance that both edges are within 20 ms of a hand annotation, for sounds that are the
-      // words' own, in a text that is what was said.
-      const double text_part = logistic((acoustic->fit - kWrongText) / kTextSpread);
-      for (std::size_t w = 0; w < u.words.size(); ++w) {
-        const AcousticWord& word = acoustic->words[w];
-        const double frames = (word.end - word.start).count() / 0.01;
-        const double evidence = (frames * word.fit + kFitPrior * acoustic->fit) / (frames + kFitPrior);
-        out.word_edges.emplace_back(word.start_kind, word.end_kind);
-        out.word_confidence[w] = edge_rate(word.start_kind) * edge_rate(word.end_kind) *
-                                 logistic((evidence - kConfidentFit) / kFitSpread) * text_part;
-      }
-      std::string doubtful;
-      for (std::size_t w = 0; w < u.words.size(); ++w)
-        if (out.word_confidence[w] < kWrongWord) doubtful += (doubtful.empty() ? "" : ", ") + labels[w].text;
-      // Single words of a long text may fit poorly (their confidence says so); only the text as a
-      // whole decides whether it is what was said.
-      if (acoustic->fit < kWrongText) {
-        std::string why = "its sounds fit the text's phones " + fixed(-acoustic->fit, 2) +
-                          " nats a frame worse than the best phones (a matching text stays within " + fixed(-kWrongText, 1) + ")";
-        if (!doubtful.empty()) why += "; the words that fit worst: " + doubtful;
-        out.diagnostics.push_back({Diagnostic::Severity::Warning, "alignment: the recording does not seem to say this text: " + why +
-                                   "; check the transcript", {}});
-      }
-      return out;
-    } else if (acoustic && acoustic->noise >= untranscribed_limit(recording)) {
-      notes.push_back({Diagnostic::Severity::Warning, "alignment: the recording does not seem to say this text: " + fixed(acoustic->noise.count(), 1) +
-                       " s of it fit none of the text's words; is the text missing words? (aligned by time warping instead)", {}});
-    } else if (acoustic) {
-      notes.push_back({Diagnostic::Severity::Warning, "alignment: the recording does not seem to say this text: only a widened search placed "
-                       "its words, and they fit " + fixed(-acoustic->fit, 2) + " nats a frame worse than the best phones; check the transcript "
-                       "(aligned by time warping instead)", {}});
-    } else {
-      notes.push_back({Diagnostic::Severity::Warning, "alignment: the recording does not seem to say this text: the acoustic model could not "
-                       "place its words in order; check the transcript (aligned by time warping instead)", {}});
-    }
-  }
+  if (settings.method == AlignMethod::Acoustic)
+    if (auto out = acoustic_alignment(u, settings, [&](const std::filesystem::path& model) { return align_acoustic(u, recording, model); }, notes))
+      return std::move(*out);
   Alignment out = warp_alignment(u, recording, settings);
+  out.diagnostics.insert(out.diagnostics.begin(), notes.begin(), notes.end());
+  return out;
+}
+
+Alignment align_recording(const Utterance& u, const std::filesystem::path& recording, const AlignSettings& settings) {
+  if (u.words.empty()) throw Error("the text has no words to align");
+  std::vector<Diagnostic> notes;
+  if (settings.method == AlignMethod::Acoustic)
+    if (auto out = acoustic_alignment(u, settings, [&](const std::filesystem::path& model) { return align_acoustic(u, recording, model); }, notes))
+      return std::move(*out);
+  // The warp needs the whole sound.
+  Alignment out = warp_alignment(u, read_sound(recording, kAnalysisRate), settings);
   out.diagnostics.insert(out.diagnostics.begin(), notes.begin(), notes.end());
   return out;
 }

@@ -128,6 +128,32 @@ Features speech_features(const Sound& sound) {
   return out;
 }
 
+Features speech_energy(SampleSource& source, std::size_t& samples) {
+  if (source.rate() != kAnalysisRate) throw Error("features need " + std::to_string(kAnalysisRate) + " Hz sound, not " + std::to_string(source.rate()));
+  constexpr std::size_t kBlockFrames = 1000;  // 10 s at a time
+  constexpr std::size_t kHalf = kWindow / 2;
+  Features out;
+  for (std::size_t f0 = 0;; f0 += kBlockFrames) {
+    // The block's frames, with the half windows either side that its first and last frames reach.
+    const std::size_t first = f0 * kHopSamples >= kHalf ? f0 * kHopSamples - kHalf : 0, last = (f0 + kBlockFrames) * kHopSamples + kHalf;
+    const std::vector<std::int16_t> block = source.fetch(first, last);
+    const std::size_t end = first + block.size();
+    for (std::size_t f = f0; f < f0 + kBlockFrames && f * kHopSamples < end; ++f) {
+      const std::size_t centre = f * kHopSamples, from = centre >= kHalf ? centre - kHalf : 0, to = std::min(end, centre + kHalf);
+      double power = 0.0;
+      for (std::size_t i = from; i < to; ++i) {
+        const double x = block[i - first] / 32767.0;
+        power += x * x;
+      }
+      out.energy_db.push_back(static_cast<float>(10.0 * std::log10(power / kWindow + 1e-12)));
+    }
+    if (block.size() < last - first) {
+      samples = end;
+      return out;
+    }
+  }
+}
+
 namespace {
 // Quieter than this is silence: between the noise floor (10th percentile of frame energy) and
 // the speech level (90th), at least 6 dB above the floor, and never more than 45 dB below speech.

@@ -287,17 +287,24 @@ Alignment timing_from_labels(const Utterance& u, const std::vector<Label>& given
     if (words[i] == label_words[j]) return 0;
     return words[i].size() >= 2 && label_words[j].starts_with(std::string_view(words[i]).substr(0, 2)) ? 1 : 3;
   };
-  std::vector<std::uint32_t> cost((n + 1) * (m + 1));
-  auto at = [m](std::size_t i, std::size_t j) { return i * (m + 1) + j; };
-  for (std::size_t i = 0; i <= n; ++i)
-    for (std::size_t j = 0; j <= m; ++j) {
-      if (i == 0 || j == 0) { cost[at(i, j)] = static_cast<std::uint32_t>(i + j); continue; }
-      cost[at(i, j)] = std::min({cost[at(i - 1, j - 1)] + replace(i - 1, j - 1), cost[at(i - 1, j)] + 1, cost[at(i, j - 1)] + 1});
-    }
+  // Words that open or close both lists alike match as they stand (an optimal alignment keeps
+  // them), so the table covers only the stretch between: an aligner's labels, one a word, need none.
   constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
   std::vector<std::size_t> label_for(n, kNone);
-  for (std::size_t i = n, j = m; i > 0 && j > 0;) {
-    if (cost[at(i, j)] == cost[at(i - 1, j - 1)] + replace(i - 1, j - 1)) label_for[--i] = label_of[--j];
+  std::size_t head = 0, tail = 0;
+  while (head < n && head < m && words[head] == label_words[head]) label_for[head] = label_of[head], ++head;
+  while (tail < n - head && tail < m - head && words[n - 1 - tail] == label_words[m - 1 - tail]) label_for[n - 1 - tail] = label_of[m - 1 - tail], ++tail;
+  const std::size_t rows = n - head - tail, columns = m - head - tail;
+  std::vector<std::uint32_t> cost((rows + 1) * (columns + 1));
+  auto at = [columns](std::size_t i, std::size_t j) { return i * (columns + 1) + j; };
+  auto step = [&](std::size_t i, std::size_t j) { return replace(head + i, head + j); };
+  for (std::size_t i = 0; i <= rows; ++i)
+    for (std::size_t j = 0; j <= columns; ++j) {
+      if (i == 0 || j == 0) { cost[at(i, j)] = static_cast<std::uint32_t>(i + j); continue; }
+      cost[at(i, j)] = std::min({cost[at(i - 1, j - 1)] + step(i - 1, j - 1), cost[at(i - 1, j)] + 1, cost[at(i, j - 1)] + 1});
+    }
+  for (std::size_t i = rows, j = columns; i > 0 && j > 0;) {
+    if (cost[at(i, j)] == cost[at(i - 1, j - 1)] + step(i - 1, j - 1)) --i, --j, label_for[head + i] = label_of[head + j];
     else if (cost[at(i, j)] == cost[at(i - 1, j)] + 1) --i;
     else --j;
   }

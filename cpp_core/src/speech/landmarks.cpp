@@ -67,8 +67,8 @@ struct Bands {
 
 class Spectrogram {
  public:
-  Spectrogram(const std::vector<std::int16_t>& samples, int rate)
-      : samples_(samples), rate_(rate), window_(static_cast<std::size_t>(std::lround(kWindowSeconds * rate))) {
+  explicit Spectrogram(SampleSource& samples)
+      : samples_(samples), rate_(samples.rate()), window_(static_cast<std::size_t>(std::lround(kWindowSeconds * rate_))) {
     fft_ = 1;
     while (fft_ < 2 * window_) fft_ *= 2;
     hann_.resize(window_);
@@ -85,22 +85,24 @@ class Spectrogram {
   Spectrogram(const Spectrogram&) = delete;
   Spectrogram& operator=(const Spectrogram&) = delete;
 
-  int total_ms() const { return static_cast<int>(static_cast<long long>(samples_.size()) * 1000 / rate_); }
-
   // Milliseconds [first, last) of the recording, each a window centred on its time.
   Bands bands(int first, int last) {
-    first = std::max(0, first), last = std::min(total_ms(), last);
+    first = std::max(0, first);
+    // The samples the windows reach; the sound's end cuts the stretch short.
+    const long long half = static_cast<long long>(window_ / 2);
+    const long long from = std::max(0LL, static_cast<long long>(first) * rate_ / 1000 - half);
+    const std::vector<std::int16_t> stretch = samples_.fetch(static_cast<std::size_t>(from), static_cast<std::size_t>(static_cast<long long>(last) * rate_ / 1000 + half));
+    last = static_cast<int>(std::min<long long>(last, (from + static_cast<long long>(stretch.size())) * 1000 / rate_));
     Bands out;
     out.first_ms = first;
     const double bin_hz = static_cast<double>(rate_) / static_cast<double>(fft_);
     std::vector<double> voicing, broadband, hiss;
     for (int ms = first; ms < last; ++ms) {
-      const long long centre = static_cast<long long>(ms) * rate_ / 1000;
-      const long long start = centre - static_cast<long long>(window_ / 2);
+      const long long start = static_cast<long long>(ms) * rate_ / 1000 - half - from;
       for (std::size_t i = 0; i < fft_; ++i) {
         const long long at = start + static_cast<long long>(i);
-        const bool inside = i < window_ && at >= 0 && at < static_cast<long long>(samples_.size());
-        in_.get()[i] = inside ? static_cast<float>(samples_[static_cast<std::size_t>(at)] / 32768.0 * hann_[i]) : 0.0f;
+        const bool inside = i < window_ && at >= 0 && at < static_cast<long long>(stretch.size());
+        in_.get()[i] = inside ? static_cast<float>(stretch[static_cast<std::size_t>(at)] / 32768.0 * hann_[i]) : 0.0f;
       }
       fftwf_execute(plan_);
       double low = 0.0, broad = 0.0, high = 0.0;
@@ -132,7 +134,7 @@ class Spectrogram {
     return out;
   }
 
-  const std::vector<std::int16_t>& samples_;
+  SampleSource& samples_;
   int rate_;
   std::size_t window_, fft_ = 0;
   std::vector<double> hann_;
@@ -226,10 +228,10 @@ std::optional<Seconds> burst_after_pause(Spectrogram& spectrogram, Seconds at) {
 
 }  // namespace
 
-std::vector<std::pair<Seconds, Seconds>> refine_at_landmarks(std::vector<WordEdges>& words, const std::vector<std::int16_t>& samples, int rate) {
+std::vector<std::pair<Seconds, Seconds>> refine_at_landmarks(std::vector<WordEdges>& words, SampleSource& samples) {
   std::vector<std::pair<Seconds, Seconds>> pauses;
-  if (words.empty() || samples.empty()) return pauses;
-  Spectrogram spectrogram(samples, rate);
+  if (words.empty()) return pauses;
+  Spectrogram spectrogram(samples);
   constexpr Seconds kTouching{1e-6};
   for (WordEdges& word : words) word.start_kind = word.end_kind = EdgeKind::Junction;
   for (std::size_t w = 0; w < words.size(); ++w) {

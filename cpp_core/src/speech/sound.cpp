@@ -35,6 +35,8 @@ SoundFile open_sound(const std::filesystem::path& path, SF_INFO& info) {
   return file;
 }
 
+constexpr sf_count_t kStreamBlock = 4096;  // frames of the file read at a time
+
 }  // namespace
 
 Sound read_sound(const std::filesystem::path& path) {
@@ -58,47 +60,79 @@ Sound read_sound(const std::filesystem::path& path) {
   return sound;
 }
 
-Sound read_sound(const std::filesystem::path& path, int rate) {
+struct SoundStream::State {
+  std::filesystem::path path;
+  SF_INFO info{};
+  SoundFile file;
+  std::unique_ptr<SRC_STATE, SRC_STATE* (*)(SRC_STATE*)> converter{nullptr, src_delete};
+  double ratio = 1.0;
+  std::vector<float> block, mono, converted;
+  bool finished = false;  // the file is read and the converter drained
+  bool any = false;       // the file held samples
+};
+
+SoundStream::SoundStream(const std::filesystem::path& path, int rate) : state_(std::make_unique<State>()), rate_(rate) {
   require_rate(rate, "the asked rate");
-  SF_INFO info;
-  const SoundFile file = open_sound(path, info);
-  const auto channels = static_cast<std::size_t>(info.channels);
+  State& s = *state_;
+  s.path = path;
+  s.file = open_sound(path, s.info);
   int status = 0;
-  const std::unique_ptr<SRC_STATE, SRC_STATE* (*)(SRC_STATE*)> converter(src_new(SRC_SINC_FASTEST, 1, &status), src_delete);
-  if (!converter) throw Error(std::string("cannot resample the sound: ") + src_strerror(status));
-  const double ratio = static_cast<double>(rate) / info.samplerate;
-  Sound sound{rate, {}};
-  sound.samples.reserve(static_cast<std::size_t>(static_cast<double>(info.frames) * ratio) + 16);
-  constexpr sf_count_t kBlock = 4096;
-  std::vector<float> block(static_cast<std::size_t>(kBlock) * channels), mono(kBlock),
-      converted(static_cast<std::size_t>(std::ceil(kBlock * ratio)) + 64);
-  bool any = false;
-  for (bool done = false; !done;) {
-    const sf_count_t frames = sf_readf_float(file.get(), block.data(), kBlock);
-    done = frames < kBlock;
+  s.converter.reset(src_new(SRC_SINC_FASTEST, 1, &status));
+  if (!s.converter) throw Error(std::string("cannot resample the sound: ") + src_strerror(status));
+  s.ratio = static_cast<double>(rate) / s.info.samplerate;
+  s.block.resize(static_cast<std::size_t>(kStreamBlock) * static_cast<std::size_t>(s.info.channels));
+  s.mono.resize(kStreamBlock);
+  s.converted.resize(static_cast<std::size_t>(std::ceil(kStreamBlock * s.ratio)) + 64);
+}
+
+SoundStream::~SoundStream() = default;
+
+std::size_t SoundStream::expected_samples() const {
+  return static_cast<std::size_t>(static_cast<double>(state_->info.frames) * state_->ratio) + 16;
+}
+
+bool SoundStream::read(std::vector<float>& out) {
+  State& s = *state_;
+  const auto channels = static_cast<std::size_t>(s.info.channels);
+  const std::size_t before = out.size();
+  while (!s.finished && out.size() == before) {
+    const sf_count_t frames = sf_readf_float(s.file.get(), s.block.data(), kStreamBlock);
+    if (sf_error(s.file.get()) != SF_ERR_NO_ERROR) throw Error("cannot read the audio file " + s.path.string() + ": " + sf_strerror(s.file.get()));
+    const bool done = frames < kStreamBlock;
     for (sf_count_t f = 0; f < std::max<sf_count_t>(frames, 0); ++f) {
       float sum = 0.0f;
-      for (std::size_t c = 0; c < channels; ++c) sum += block[static_cast<std::size_t>(f) * channels + c];
-      mono[static_cast<std::size_t>(f)] = sum / static_cast<float>(channels);
+      for (std::size_t c = 0; c < channels; ++c) sum += s.block[static_cast<std::size_t>(f) * channels + c];
+      s.mono[static_cast<std::size_t>(f)] = sum / static_cast<float>(channels);
     }
-    any = any || frames > 0;
+    s.any = s.any || frames > 0;
     SRC_DATA data{};
-    data.data_in = mono.data();
+    data.data_in = s.mono.data();
     data.input_frames = static_cast<long>(std::max<sf_count_t>(frames, 0));
-    data.src_ratio = ratio;
+    data.src_ratio = s.ratio;
     data.end_of_input = done ? 1 : 0;
     // The converter keeps some input back; at the end it is drained until nothing comes out.
+    int status = 0;
     do {
-      data.data_out = converted.data();
-      data.output_frames = static_cast<long>(converted.size());
-      if ((status = src_process(converter.get(), &data)) != 0) throw Error(std::string("cannot resample the sound: ") + src_strerror(status));
-      sound.samples.insert(sound.samples.end(), converted.begin(), converted.begin() + data.output_frames_gen);
+      data.data_out = s.converted.data();
+      data.output_frames = static_cast<long>(s.converted.size());
+      if ((status = src_process(s.converter.get(), &data)) != 0) throw Error(std::string("cannot resample the sound: ") + src_strerror(status));
+      out.insert(out.end(), s.converted.begin(), s.converted.begin() + data.output_frames_gen);
       data.data_in += data.input_frames_used;
       data.input_frames -= data.input_frames_used;
     } while (data.input_frames > 0 || (done && data.output_frames_gen > 0));
+    s.finished = done;
   }
-  if (sf_error(file.get()) != SF_ERR_NO_ERROR) throw Error("cannot read the audio file " + path.string() + ": " + sf_strerror(file.get()));
-  if (!any || sound.samples.empty()) throw Error(path.string() + " holds no audio samples");
+  if (s.finished && !s.any) throw Error(s.path.string() + " holds no audio samples");
+  return out.size() > before;
+}
+
+Sound read_sound(const std::filesystem::path& path, int rate) {
+  SoundStream stream(path, rate);
+  Sound sound{rate, {}};
+  sound.samples.reserve(stream.expected_samples());
+  while (stream.read(sound.samples)) {
+  }
+  if (sound.samples.empty()) throw Error(path.string() + " holds no audio samples");
   return sound;
 }
 

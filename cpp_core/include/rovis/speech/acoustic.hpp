@@ -34,6 +34,7 @@ struct AcousticAlignment {
   // Speech the text does not say: the noise model's time, or the loud time the decoder put on
   // silence or noise, whichever is more.
   Seconds noise{0.0};
+  Seconds duration{0.0};  // of the recording
 };
 
 // The acoustic model to use: the ROVIS_ACOUSTIC_MODEL environment variable if set, else the one
@@ -49,6 +50,11 @@ std::vector<std::string> acoustic_pronunciations(const Utterance& u);
 // even that cannot place every word in order: the text does not fit the recording.
 // Throws rovis::Error when the model cannot be loaded or the utterance has no words.
 std::optional<AcousticAlignment> align_acoustic(const Utterance& u, const Sound& recording,
+                                                const std::filesystem::path& model);
+// The same for a sound file, streamed: its samples are read three times, a stretch at a time
+// (energy, the decoder's windows, the landmarks), so that memory stays that of a minute's window
+// however long the recording. Throws rovis::Error for an unreadable file as read_sound does.
+std::optional<AcousticAlignment> align_acoustic(const Utterance& u, const std::filesystem::path& recording,
                                                 const std::filesystem::path& model);
 
 }  // namespace rovis

@@ -44,6 +44,10 @@ struct Alignment {
 
 // Throws rovis::Error for a sound with no speech in it or an utterance with no words.
 Alignment align_recording(const Utterance& u, const Sound& recording, const AlignSettings& settings = {});
+// The same for a sound file. The acoustic aligner streams it (an hour's recording takes the
+// memory of a minute's); only the warp, as the fallback, reads it whole. Also throws
+// rovis::Error for an unreadable file, as read_sound does.
+Alignment align_recording(const Utterance& u, const std::filesystem::path& recording, const AlignSettings& settings = {});
 
 // The synthesizer's own timing as an alignment (every word's confidence 1): for tracks timed
 // to the WAV that synthesize() made.

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "rovis/core/time.hpp"
+#include "rovis/speech/samples.hpp"
 #include "rovis/speech/sound.hpp"
 
 namespace rovis {
@@ -23,6 +24,11 @@ struct Features {
 
 // `sound` must be at kAnalysisRate. Throws rovis::Error otherwise.
 Features speech_features(const Sound& sound);
+
+// Only the frames' energy (as speech_features computes it), read through `source` (16 kHz) a
+// stretch at a time; `samples` receives the sound's length. Enough for silences() and
+// speech_span().
+Features speech_energy(SampleSource& source, std::size_t& samples);
 
 // Where the sound is silent: runs of frames quieter than the speech by far (a threshold between
 // the noise floor and the speech level), at least `shortest` long. Sorted, in seconds.

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "rovis/core/time.hpp"
+#include "rovis/speech/samples.hpp"
 
 namespace rovis {
 
@@ -35,9 +36,10 @@ struct WordEdges {
 };
 
 // Moves the edges of `words` (in order, not overlapping; a gap between two is a silence the
-// decoder placed) to their landmarks in `samples` (mono, `rate` Hz) and classes every edge. A
+// decoder placed) to their landmarks in `samples` and classes every edge. A
 // voiceless stop's closure of 100 ms or more between two touching words is a pause: the word
 // before ends where the closure starts and the next starts at the burst. Returns those pauses.
-std::vector<std::pair<Seconds, Seconds>> refine_at_landmarks(std::vector<WordEdges>& words, const std::vector<std::int16_t>& samples, int rate);
+// Each edge's stretch is fetched in time order, so a streamed source reads its file once.
+std::vector<std::pair<Seconds, Seconds>> refine_at_landmarks(std::vector<WordEdges>& words, SampleSource& samples);
 
 }  // namespace rovis

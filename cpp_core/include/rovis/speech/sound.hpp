@@ -2,6 +2,7 @@
 // Stage "speech", its audio: reading a voice recording (libsndfile), resampling it (libsamplerate)
 // and writing WAV. Everything downstream works on mono floats at kAnalysisRate.
 #include <filesystem>
+#include <memory>
 #include <vector>
 
 namespace rovis {
@@ -15,6 +16,26 @@ struct Sound {
 
 constexpr int kAnalysisRate = 16000;  // the features' rate: speech lives below 8 kHz
 constexpr int kMinimumRate = 8000, kMaximumRate = 192000;
+
+// A sound file read front to back at `rate`, channels mixed to mono and resampled a block at a
+// time, so that neither the file's samples nor the whole result are ever held. The same errors
+// as read_sound, thrown by the constructor for the file and by read() for what lies inside it.
+class SoundStream {
+ public:
+  SoundStream(const std::filesystem::path& path, int rate);
+  ~SoundStream();
+  SoundStream(const SoundStream&) = delete;
+  SoundStream& operator=(const SoundStream&) = delete;
+  // Appends the next samples (a few thousand) to `out`; false, with nothing appended, at the end.
+  bool read(std::vector<float>& out);
+  int rate() const { return rate_; }
+  std::size_t expected_samples() const;  // from the file's header: what read() will about give
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+  int rate_;
+};
 
 // Any file libsndfile reads (WAV, FLAC, Ogg, AIFF...), channels mixed to mono. Throws
 // rovis::Error naming the file for an unreadable or unsupported file, a sample rate outside
