@@ -178,7 +178,7 @@ constexpr double kTextSpread = 0.3;  // the text's part of each confidence: 0.5 
 constexpr double kFitPrior = 20.0;      // frames
 constexpr double kConfidentFit = -6.5;  // nats a frame: the word's part 0.5 here
 constexpr double kFitSpread = 0.4;      // -5.3 gives 0.95, -7 gives 0.22
-constexpr double kWrongWord = 0.1;      // a word below this confidence is named in the diagnostic
+constexpr double kWrongWord = 0.1;      // a word whose own fit gives less is named in the diagnostic
 // Speech the text lacks: loud time on silence or noise beyond a second and a tenth of the
 // recording (breaths, and a synthesizer's weak vowels before pauses, stay under it).
 Seconds untranscribed_limit_of(Seconds recording) { return std::max(Seconds{1.0}, 0.1 * recording); }
@@ -239,17 +239,16 @@ std::optional<Alignment> acoustic_alignment(const Utterance& u, const AlignSetti
     // The chance that both edges are within 20 ms of a hand annotation, for sounds that are the
     // words' own, in a text that is what was said.
     const double text_part = logistic((acoustic->fit - kWrongText) / kTextSpread);
+    std::string doubtful;  // the words whose own fit says they were not said
     for (std::size_t w = 0; w < u.words.size(); ++w) {
       const AcousticWord& word = acoustic->words[w];
       const double frames = (word.end - word.start).count() / 0.01;
       const double evidence = (frames * word.fit + kFitPrior * acoustic->fit) / (frames + kFitPrior);
+      const double said = logistic((evidence - kConfidentFit) / kFitSpread);
       out.word_edges.emplace_back(word.start_kind, word.end_kind);
-      out.word_confidence[w] = edge_rate(word.start_kind) * edge_rate(word.end_kind) *
-                               logistic((evidence - kConfidentFit) / kFitSpread) * text_part;
+      out.word_confidence[w] = edge_rate(word.start_kind) * edge_rate(word.end_kind) * said * text_part;
+      if (said < kWrongWord) doubtful += (doubtful.empty() ? "" : ", ") + labels[w].text;
     }
-    std::string doubtful;
-    for (std::size_t w = 0; w < u.words.size(); ++w)
-      if (out.word_confidence[w] < kWrongWord) doubtful += (doubtful.empty() ? "" : ", ") + labels[w].text;
     // Single words of a long text may fit poorly (their confidence says so); only the text as a
     // whole decides whether it is what was said.
     if (acoustic->fit < kWrongText) {
