@@ -12,7 +12,7 @@ function(rovis_stage_library name)
   rovis_set_warnings(rovis_${name})
 endfunction()
 
-rovis_stage_library(core SOURCES src/core/error.cpp src/core/tsv.cpp src/core/version.cpp
+rovis_stage_library(core SOURCES src/core/error.cpp src/core/files.cpp src/core/limits.cpp src/core/tsv.cpp src/core/version.cpp
   PRIVATE_LINKS utf8proc::utf8proc)
 target_compile_definitions(rovis_core PRIVATE ROVIS_VERSION_STRING="${PROJECT_VERSION}")
 file(GLOB ROVIS_DATA_FILES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/data/*.tsv")

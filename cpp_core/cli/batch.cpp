@@ -8,6 +8,7 @@
 // a clip whose outputs exist and whose .json names the same text is skipped.
 #include "batch.hpp"
 #include "files.hpp"
+#include "rovis/core/limits.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -69,6 +70,9 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// Each job is a Blender: twice the cores at most.
+long long most_jobs() { return 2LL * std::max(1u, std::thread::hardware_concurrency()); }
+
 Options parse_options(int argc, char** argv) {
   Options o;
   if (const char* dir = std::getenv("ROVIS_ADDON_DIR")) o.addon_dir = dir;
@@ -81,8 +85,8 @@ Options parse_options(int argc, char** argv) {
     };
     if (arg == "--out") o.out = value();
     else if (arg == "--rig") o.rig = value();
-    else if (arg == "--jobs") o.jobs = static_cast<unsigned>(std::stoul(value()));
-    else if (arg == "--fps") o.fps = std::stod(value());
+    else if (arg == "--jobs") o.jobs = static_cast<unsigned>(parse_whole(value(), "--jobs", 1, most_jobs()));  // one Blender each
+    else if (arg == "--fps") o.fps = parse_number(value(), "--fps", limits::kFps);
     else if (arg == "--blender") o.blender = value();
     else if (arg == "--render") o.render = true;
     else if (arg.starts_with("--")) throw std::invalid_argument("unknown option " + std::string(arg));
@@ -90,7 +94,6 @@ Options parse_options(int argc, char** argv) {
     else throw std::invalid_argument("one dialogue file at a time, not also " + std::string(arg));
   }
   if (o.script.empty() || o.out.empty()) throw std::invalid_argument("usage: rovis batch DIALOGUE.tsv --out DIR [--rig FILE.blend] [--jobs N] [--render]");
-  if (!(o.fps > 0.0)) throw std::invalid_argument("--fps must be positive");
   if (!o.rig.empty() && !fs::is_regular_file(o.rig)) throw std::invalid_argument("no rig file " + o.rig.string());
   if (o.jobs == 0) o.jobs = std::max(1u, std::thread::hardware_concurrency());
   return o;

@@ -8,6 +8,7 @@
 
 #include "batch.hpp"
 #include "sound_commands.hpp"
+#include "rovis/core/limits.hpp"
 #include "rovis/core/version.hpp"
 #include "rovis/io/json_export.hpp"
 #include "rovis/io/moho_export.hpp"
@@ -98,15 +99,16 @@ int tracks_command(int argc, char** argv) {
       if (i + 1 >= argc) throw std::invalid_argument(std::string(name) + " needs a value");
       return argv[++i];
     };
-    if (arg == "--fps") fps = std::stod(value("--fps"));
-    else if (arg == "--rate") rate = std::stod(value("--rate"));
+    if (arg == "--fps") fps = rovis::parse_number(value("--fps"), "--fps", rovis::limits::kFps);
+    else if (arg == "--rate") rate = rovis::parse_number(value("--rate"), "--rate", rovis::limits::kRate);
     else if (arg == "--format") format = value("--format");
     else if (arg == "--sample") keys = false;
     else if (arg == "--keys") keys = true;
-    else if (arg == "--tolerance") tolerance = std::stod(value("--tolerance"));
+    else if (arg == "--tolerance") tolerance = rovis::parse_number(value("--tolerance"), "--tolerance", rovis::limits::kTolerance);
     else if (arg == "--model") model = value("--model");
     else if (arg == "--timing") timing = value("--timing");
-    else if (arg == "--syllables-per-second") syllables_per_second = std::stod(value("--syllables-per-second"));
+    else if (arg == "--syllables-per-second")
+      syllables_per_second = rovis::parse_number(value("--syllables-per-second"), "--syllables-per-second", rovis::limits::kSyllablesPerSecond);
     else if (arg.starts_with("--")) throw std::invalid_argument("unknown option " + std::string(arg));
     else {
       if (have_text) text += ' ';
@@ -136,7 +138,6 @@ int tracks_command(int argc, char** argv) {
   }
   std::string out;
   if (keys) {
-    if (!(fps > 0.0)) throw rovis::Error("fps must be positive");
     const rovis::KeySet k = rovis::fit_keys(t, tolerance);
     out = format == "json" ? rovis::animation_keys_to_json(t, u, k, fps) + "\n" : rovis::animation_keys_to_csv(t, k, fps);
   } else {
@@ -160,6 +161,12 @@ int main(int argc, char** argv) {
     std::printf("rovis %.*s\n", static_cast<int>(rovis::version().size()), rovis::version().data());
     return 0;
   }
+  // `rovis COMMAND --help` is help, not an unknown option.
+  for (int i = 2; i < argc; ++i)
+    if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
+      print(stdout, kUsage);
+      return 0;
+    }
   try {
     if (command == "phonemize") {
       const bool json = argc == 3 && std::strcmp(argv[2], "--json") == 0;
@@ -174,7 +181,7 @@ int main(int argc, char** argv) {
     if (command == "batch") return rovis::cli::batch_command(argc, argv);
     if (command == "speak") return rovis::cli::speak_command(argc, argv);
     if (command == "align") return rovis::cli::align_command(argc, argv);
-  } catch (const std::invalid_argument& e) {  // bad options, also from std::stod
+  } catch (const std::invalid_argument& e) {  // bad options and numbers (rovis::parse_number)
     std::fprintf(stderr, "rovis %.*s: %s\n", static_cast<int>(command.size()), command.data(), e.what());
     return 2;
   } catch (const rovis::Error& e) {  // unreadable text, bad settings, a broken data file

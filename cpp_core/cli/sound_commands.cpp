@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "files.hpp"
+#include "rovis/core/limits.hpp"
 #include "rovis/io/json_export.hpp"
 #include "rovis/io/timing_export.hpp"
 #include "rovis/speech/align.hpp"
@@ -38,9 +39,11 @@ Outputs parse(int argc, char** argv) {
     else if (arg == "--labels") o.labels = value();
     else if (arg == "--tracks") o.tracks = value();
     else if (arg == "--wav") o.wav = value();
-    else if (arg == "--fps") o.fps = std::stod(value());
+    else if (arg == "--fps") o.fps = parse_number(value(), "--fps", limits::kFps);
     else if (arg == "--voice") o.voice.voice = value();
-    else if (arg == "--wpm") o.voice.words_per_minute = std::stoi(value());
+    else if (arg == "--wpm")
+      o.voice.words_per_minute = static_cast<int>(parse_whole(value(), "--wpm", static_cast<long long>(limits::kWordsPerMinute.lowest),
+                                                              static_cast<long long>(limits::kWordsPerMinute.highest)));
     else if (arg == "--method") {
       const std::string method = value();
       if (method != "acoustic" && method != "warp") throw std::invalid_argument("--method must be acoustic or warp, not " + method);
@@ -49,7 +52,6 @@ Outputs parse(int argc, char** argv) {
     else if (arg.starts_with("--")) throw std::invalid_argument("unknown option " + arg);
     else o.words.push_back(arg);
   }
-  if (!(o.fps > 0.0)) throw std::invalid_argument("--fps must be positive");
   return o;
 }
 

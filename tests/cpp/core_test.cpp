@@ -1,7 +1,17 @@
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
 
 #include "rovis/core/embedded_data.hpp"
 #include "rovis/core/error.hpp"
+#include "rovis/core/files.hpp"
+#include "rovis/core/limits.hpp"
 #include "rovis/core/tsv.hpp"
 #include "rovis/core/version.hpp"
 
@@ -60,6 +70,122 @@ TEST(EmbeddedData, EveryDataFileIsEmbeddedAndNonEmpty) {
   }
   EXPECT_FALSE(embedded_file("no-such-file.tsv").has_value());
   EXPECT_THROW(require_embedded_file("no-such-file.tsv"), DataError);
+}
+
+// Every number a user types is read whole and finite (docs/limits.md): a hostile-input table.
+TEST(Limits, NumbersAreParsedStrictlyWithTheSettingNamed) {
+  struct Case {
+    const char* text;
+    const char* error;  // nullptr: accepted
+  };
+  const Case cases[] = {
+      {"24", nullptr}, {"23.976", nullptr}, {"1e2", nullptr}, {"-1", nullptr},  // the range is checked after
+      {"24abc", "is not a number"},      // trailing garbage was read as 24 by std::stod
+      {"", "is not a number"},           {" 24", "is not a number"}, {"0x18", "is not a number"},
+      {"nan", "is not a finite number"}, {"inf", "is not a finite number"}, {"1e400", "is not a finite number"},
+  };
+  for (const Case& c : cases) {
+    if (c.error == nullptr) {
+      EXPECT_NO_THROW(parse_number(c.text, "--fps")) << c.text;
+      continue;
+    }
+    try {
+      parse_number(c.text, "--fps");
+      ADD_FAILURE() << "accepted " << c.text;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("--fps"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(c.error), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(parse_number("1e19", "--fps", limits::kFps), std::invalid_argument);
+  EXPECT_EQ(parse_whole("4", "--jobs", 1, 8), 4);
+  EXPECT_THROW(parse_whole("-1", "--jobs", 1, 8), std::invalid_argument) << "read as 4294967295 by std::stoul";
+  EXPECT_THROW(parse_whole("2.5", "--jobs", 1, 8), std::invalid_argument);
+  try {
+    checked(std::nan(""), limits::kTolerance, "the key tolerance");
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "the key tolerance must be between 1e-06 and 1, not nan");
+  }
+}
+
+// A sampling's frame count is checked before anything is allocated (it segfaulted at 1e19 fps).
+TEST(Limits, FrameCountsAreBoundedBeforeAllocation) {
+  EXPECT_EQ(sampled_frame_count(24.0, 1.0), 25u);
+  EXPECT_EQ(sampled_frame_count(30.0, 0.1), 4u) << "a whole number of frames keeps its last";
+  EXPECT_THROW(sampled_frame_count(1.0248191152060858e19, 1.0), Error);
+  EXPECT_THROW(sampled_frame_count(24.0, std::nan("")), Error);
+  EXPECT_THROW(sampled_frame_count(24.0, 9.223372036854775807e18 / 24.0), Error);
+  EXPECT_THROW(sampled_frame_count(1000.0, 80000.0), Error) << "80 million frames";
+}
+
+namespace fs = std::filesystem;
+
+fs::path scratch_folder() {
+  const fs::path dir = fs::temp_directory_path() / "rovis_core_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string content_of(const fs::path& path) {
+  std::string out;
+  if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
+    char buffer[4096];
+    for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, f)) > 0;) out.append(buffer, n);
+    std::fclose(f);
+  }
+  return out;
+}
+
+// Files are written as trusted tools write them: the link stays a link, the mode stays, a FIFO
+// or a device is written in place, nothing is left behind, and a failure leaves the old file.
+TEST(WriteFile, KeepsLinksModesAndSpecialFilesAndLeavesNothingBehind) {
+  const fs::path dir = scratch_folder();
+  // A new file, then replaced.
+  write_file(dir / "a.json", std::string("one"));
+  write_file(dir / "a.json", std::string("two"));
+  EXPECT_EQ(content_of(dir / "a.json"), "two");
+  // A 0600 file stays 0600.
+  ::chmod((dir / "a.json").c_str(), 0600);
+  write_file(dir / "a.json", std::string("three"));
+  struct stat st {};
+  ASSERT_EQ(::stat((dir / "a.json").c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0600u);
+  // A symlink stays a symlink; its target gets the content.
+  fs::create_symlink(dir / "a.json", dir / "link.json");
+  write_file(dir / "link.json", std::string("through the link"));
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir / "link.json")));
+  EXPECT_EQ(content_of(dir / "a.json"), "through the link");
+  // A FIFO is written into, not replaced by a file.
+  ASSERT_EQ(::mkfifo((dir / "pipe").c_str(), 0600), 0);
+  std::string read_back;
+  {
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      write_file(dir / "pipe", std::string("to the reader"));
+      ::_exit(0);
+    }
+    read_back = content_of(dir / "pipe");
+  }
+  EXPECT_EQ(read_back, "to the reader");
+  EXPECT_EQ(fs::status(dir / "pipe").type(), fs::file_type::fifo);
+  // A device: /dev/null takes it and stays a device.
+  write_file("/dev/null", std::string("nothing"));
+  EXPECT_EQ(fs::status("/dev/null").type(), fs::file_type::character);
+  // A failing writer leaves the old content and no temporary.
+  EXPECT_THROW(write_file(dir / "a.json", [](int) { throw Error("the disk is full"); }), Error);
+  EXPECT_EQ(content_of(dir / "a.json"), "through the link");
+  for (const auto& entry : fs::directory_iterator(dir))
+    EXPECT_EQ(entry.path().extension(), entry.path().filename() == "pipe" ? "" : ".json") << entry.path();
+  // A folder that does not exist is a clear error.
+  try {
+    write_file(dir / "missing" / "a.json", std::string("x"));
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("missing/a.json"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Version, IsSemanticVersionFromBlInfo) {

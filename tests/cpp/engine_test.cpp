@@ -1,6 +1,7 @@
 // The coarticulation engine through what an animator sees: weights over time.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "rovis/coarticulation/context_rules.hpp"
@@ -15,6 +16,32 @@ std::size_t channel(const Tracks& t, std::string_view name) {
     if (t.channels[c].name == name) return c;
   ADD_FAILURE() << "no channel " << name;
   return 0;
+}
+
+// The engine's settings and the animation's length have limits (docs/limits.md): a rate of 1e-9
+// or ten thousand long pause tags asked for years of frames.
+TEST(EngineLimits, RatesAndLengthsOutOfRangeAreClearErrors) {
+  const Utterance u = phonemize("Bună ziua");
+  for (const double rate : {1e-9, 0.0, -1.0, 1e9, std::nan("")}) {
+    AnimationSettings settings;
+    settings.rate = rate;
+    EXPECT_THROW(animate(u, settings), Error) << rate;
+  }
+  AnimationSettings fast;
+  fast.syllables_per_second = std::nan("");
+  EXPECT_THROW(animate(u, fast), Error);
+  std::string long_text;
+  for (int i = 0; i < 9000; ++i) long_text += "da <pauză 10> ";
+  try {
+    animate(phonemize(long_text));
+    ADD_FAILURE() << "25 hours of pauses accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("hours; at most 24"), std::string::npos) << e.what();
+  }
+  const Tracks t = animate(u);
+  EXPECT_THROW(t.sample(1.0248191152060858e19), Error);
+  EXPECT_THROW(t.sample(24.0, Seconds{std::nan("")}, Seconds{1.0}), Error);
+  EXPECT_THROW(t.sample(24.0, Seconds{0.0}, Seconds{9.2e18 / 24.0}), Error);
 }
 
 // The segment of the k-th phoneme (pauses included) with the given IPA.
@@ -281,6 +308,9 @@ TEST(Keys, StayWithinToleranceOfTheSampledCurveWithFewKeysPerOccurrence) {
     // Cohen-Massaro never rests at 0, so a channel keeps some keys between its occurrences.
     EXPECT_LE(per_occurrence, model == Model::Paper ? 5.0 : 6.0);
     EXPECT_THROW(fit_keys(t, 0.0), Error);
+    // Below a float's resolution the fit would subdivide without end (it ran Blender out of memory).
+    EXPECT_THROW(fit_keys(t, 1e-16), Error);
+    EXPECT_THROW(fit_keys(t, std::nan("")), Error);
   }
 }
 

@@ -86,6 +86,21 @@ TEST(Markup, PauseTagAndPunctuationPauses) {
   EXPECT_EQ(pauses[4]->cue, Cue::Sentence);
 }
 
+// A tag's number is read whole and finite: "nan" passed the range check (NaN compares false) and
+// dropped every later word, with null times in the JSON.
+TEST(Markup, ATagsNumberMustBeFinite) {
+  for (const char* text : {"<pauză nan> Bună", "<pauză inf> Bună", "<pauză -0.5> Bună", "<vesel nan>Bună</vesel>", "<vesel inf>Bună</vesel>",
+                           "<pauză 0.5x> Bună"}) {
+    try {
+      parse(text);
+      ADD_FAILURE() << "accepted " << text;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.where().line, 1u) << text;
+      EXPECT_GT(e.where().column, 1u) << text;
+    }
+  }
+}
+
 TEST(Markup, RunsOfMarksAndEllipsisMakeOnePause) {
   const Script s = parse("Ce?! Nu... poate");
   const auto pauses = of_kind(s, TokenKind::Pause);

@@ -561,6 +561,45 @@ TEST(Labels, ALongListOfWordLabelsIsMatchedAroundItsDifferences) {
   EXPECT_GE(a.times.word_start[n / 2], a.times.word_end[n / 2 - 1]);
 }
 
+// Times in label files are checked like any number (a hostile-input table): each bad one is an
+// error naming the file and line, never a 100-hour animation.
+TEST(Labels, BadTimesAreErrorsWithTheFileAndLine) {
+  struct Case {
+    const char* content;
+    bool subtitles;
+    std::size_t line;
+  };
+  const Case cases[] = {
+      {"1\n99:99:99,999 --> -1:00:00,000\nBună\n", true, 2},  // minutes over 59, a negative end
+      {"1\n00:00:01,000 --> 1:2:3:4:5:6:7:8:9\nBună\n", true, 2},  // not a time at all
+      {"1\n27:46:40,000 --> 27:46:41,000\nBună\n", true, 2},  // over a day
+      {"1\n00:00:02,000 --> 00:00:01,000\nBună\n", true, 2},  // ends before it starts
+      {"0.5\t0.2\tBună\n", false, 1},                         // ends before it starts
+      {"nan\t1\tBună\n", false, 1},
+      {"0\tinf\tBună\n", false, 1},
+      {"0\t1abc\tBună\n", false, 1},
+      {"0.1\t0.3\tBună\n-1\t2\tziua\n", false, 2},
+  };
+  for (const Case& c : cases) {
+    try {
+      if (c.subtitles) read_subtitles(c.content, "cue.srt");
+      else read_audacity_labels(c.content, "labels.txt");
+      ADD_FAILURE() << "accepted " << c.content;
+    } catch (const DataError& e) {
+      EXPECT_EQ(e.line(), c.line) << c.content << ": " << e.what();
+      EXPECT_EQ(e.file(), c.subtitles ? "cue.srt" : "labels.txt");
+    }
+  }
+  // From a script: NaN, infinite or negative times and an end before the start are refused too;
+  // a negative end still means "runs to the next label".
+  const Utterance u = phonemize("Bună ziua");
+  for (const Label& bad : {Label{Seconds{std::nan("")}, Seconds{1.0}, "bună"}, Label{Seconds{-5.0}, Seconds{-4.6}, "bună"},
+                           Label{Seconds{0.0}, Seconds{INFINITY}, "bună"}, Label{Seconds{1.0}, Seconds{0.5}, "bună"}})
+    EXPECT_THROW(timing_from_labels(u, {bad}), Error);
+  EXPECT_NO_THROW(timing_from_labels(u, {{Seconds{0.2}, Seconds{-1.0}, "bună"}, {Seconds{0.6}, Seconds{1.0}, "ziua"}}));
+  EXPECT_THROW(read_alignment_json(R"({"format": "rovis.alignment", "words": [{"text": "bună", "start": "soon"}]})", "a.json"), DataError);
+}
+
 // The Montreal Forced Aligner writes a words tier and a phones tier: the phones time RoVis's
 // phonemes, matched as espeak-ng's are (its "ɡ" is RoVis's g).
 TEST(Labels, AForcedAlignersPhoneTierTimesThePhonemes) {

@@ -75,8 +75,12 @@ def test_tracks_csv_and_bad_settings():
     lines = run("tracks", "--format", "csv", "--fps", "10", "apa").stdout.splitlines()
     assert lines[1].startswith("time,viseme.sil,viseme.a")
     assert lines[2].split(",")[0] == "0"
-    assert run("tracks", "--fps", "0", "apa").returncode == 1
-    assert run("tracks", "--rate", "-1", "apa").returncode == 1
+    # A value out of its range is a usage error, as an unknown option is: exit 2, naming the
+    # option and its limits (docs/limits.md).
+    for option, value, limit in (("--fps", "0", "between 1 and 1000"), ("--rate", "-1", "between 0.1 and 10"),
+                                 ("--fps", "24abc", "is not a number"), ("--tolerance", "nan", "is not a finite number")):
+        bad = run("tracks", option, value, "apa")
+        assert bad.returncode == 2 and option in bad.stderr and limit in bad.stderr, bad.stderr
     assert run("tracks", "--bogus", "apa").returncode == 2
 
 

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "rovis/core/error.hpp"
+#include "rovis/core/limits.hpp"
 #include "rovis/text/normalize.hpp"
 
 namespace rovis {
@@ -37,28 +38,49 @@ std::string_view trimmed(std::string_view s) {
   return s;
 }
 
+// A time in seconds, from 0 to a day (limits.hpp), all of the text a number.
 double number(std::string_view s, std::string_view name, std::size_t line) {
-  const std::string text(trimmed(s));
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v))
-    throw DataError(name, line, "'" + text + "' is not a time in seconds");
-  return v;
+  const std::string_view text = trimmed(s);
+  try {
+    return checked(parse_number(text, "a time"), limits::kTime, "a time (seconds)");
+  } catch (const std::exception& e) {
+    throw DataError(name, line, e.what());
+  }
 }
 
-// "01:02:03,456", "02:03.456" or "03.456" in seconds (SRT and WebVTT).
+// "01:02:03,456", "02:03.456" or "03.456" in seconds (SRT and WebVTT): at most hours, minutes
+// and seconds, whole hours and minutes, minutes and seconds under 60 after a colon.
 double clock_time(std::string_view s, std::string_view name, std::size_t line) {
   std::string text(trimmed(s));
   std::replace(text.begin(), text.end(), ',', '.');
-  double seconds = 0.0;
-  std::size_t from = 0;
-  for (;;) {
-    const std::size_t colon = text.find(':', from);
-    if (colon == std::string::npos) break;
-    seconds = seconds * 60.0 + number(std::string_view(text).substr(from, colon - from), name, line);
-    from = colon + 1;
+  std::vector<std::string_view> fields;
+  for (std::string_view rest = text;;) {
+    const std::size_t colon = rest.find(':');
+    fields.push_back(rest.substr(0, colon));
+    if (colon == std::string_view::npos) break;
+    rest.remove_prefix(colon + 1);
   }
-  return seconds * 60.0 + number(std::string_view(text).substr(from), name, line);
+  std::string shown(1, '\'');  // (appended piece by piece: GCC 12 warns falsely of overlap on a chain of +)
+  shown.append(trimmed(s).substr(0, 40)).append(1, '\'');
+  if (fields.size() > 3) throw DataError(name, line, shown + " is not a time: write hours:minutes:seconds,milliseconds");
+  double seconds = 0.0;
+  for (std::size_t f = 0; f < fields.size(); ++f) {
+    const bool last = f + 1 == fields.size();
+    double value = 0.0;
+    try {
+      value = parse_number(fields[f], "a time");
+    } catch (const std::exception&) {
+      throw DataError(name, line, shown + " is not a time: write hours:minutes:seconds,milliseconds");
+    }
+    if (value < 0.0 || (!last && value != std::floor(value)) || (f > 0 && value >= 60.0))
+      throw DataError(name, line, shown + " is not a time: whole hours and minutes, minutes and seconds from 0 to 59");
+    seconds = seconds * 60.0 + value;
+  }
+  try {
+    return checked(seconds, limits::kTime, "a time (seconds)");
+  } catch (const Error& e) {
+    throw DataError(name, line, e.what());
+  }
 }
 
 // Subtitle text without its markup (<i>, <v Speaker>, {\an8}).
@@ -95,7 +117,8 @@ std::vector<Label> read_audacity_labels(std::string_view content, std::string_vi
     const double start = number(line.substr(0, tab1), name, i + 1);
     const double end = number(line.substr(tab1 + 1, tab2 == std::string_view::npos ? std::string_view::npos : tab2 - tab1 - 1), name, i + 1);
     const std::string text(tab2 == std::string_view::npos ? std::string_view() : trimmed(line.substr(tab2 + 1)));
-    labels.push_back({Seconds{start}, Seconds{end > start ? end : -1.0}, text});
+    if (end < start) throw DataError(name, i + 1, "the label ends (" + show_number(end) + " s) before it starts (" + show_number(start) + " s)");
+    labels.push_back({Seconds{start}, Seconds{end > start ? end : -1.0}, text});  // a point label runs to the next
   }
   return labels;
 }
@@ -211,6 +234,8 @@ std::vector<Label> read_subtitles(std::string_view content, std::string_view nam
     std::string_view after = trimmed(lines[i].substr(arrow + 3));
     after = after.substr(0, after.find(' '));  // WebVTT cue settings follow the end time
     Label l{Seconds{clock_time(lines[i].substr(0, arrow), name, i + 1)}, Seconds{clock_time(after, name, i + 1)}, ""};
+    if (l.end < l.start)
+      throw DataError(name, i + 1, "the cue ends (" + show_number(l.end.count()) + " s) before it starts (" + show_number(l.start.count()) + " s)");
     for (++i; i < lines.size() && !trimmed(lines[i]).empty(); ++i) {
       if (!l.text.empty()) l.text += ' ';
       l.text += without_tags(trimmed(lines[i]));
@@ -225,7 +250,11 @@ std::vector<Label> read_alignment_json(std::string_view content, std::string_vie
   const nlohmann::json j = nlohmann::json::parse(content, nullptr, false);
   if (j.is_discarded() || j.value("format", "") != "rovis.alignment" || !j.contains("words")) throw DataError(name, 1, "not a rovis.alignment JSON file");
   std::vector<Label> labels;
-  for (const auto& w : j["words"]) labels.push_back({Seconds{w.value("start", 0.0)}, Seconds{w.value("end", -1.0)}, w.value("text", "")});
+  try {
+    for (const auto& w : j["words"]) labels.push_back({Seconds{w.value("start", 0.0)}, Seconds{w.value("end", -1.0)}, w.value("text", "")});
+  } catch (const nlohmann::json::exception&) {  // a word that is not an object, a time that is not a number
+    throw DataError(name, 1, "word " + std::to_string(labels.size() + 1) + " is not {\"text\": ..., \"start\": seconds, \"end\": seconds}");
+  }
   return labels;
 }
 
@@ -259,6 +288,17 @@ LabelTiers read_label_file(const std::filesystem::path& path) {
 }
 
 Alignment timing_from_labels(const Utterance& u, const std::vector<Label>& given, const std::vector<Label>& phones) {
+  // Times from a script or a binding are checked as a file's are: finite, from 0 to a day, and an
+  // end no earlier than its start unless it is open (negative: it runs to the next label).
+  for (const std::vector<Label>* tier : {&given, &phones})
+    for (std::size_t i = 0; i < tier->size(); ++i) {
+      const Label& l = (*tier)[i];
+      const std::string which = std::string(tier == &given ? "label " : "phone label ") + std::to_string(i + 1) + " ('" + l.text.substr(0, 40) + "')";
+      checked(l.start.count(), limits::kTime, which + "'s start (seconds)");
+      if (!std::isfinite(l.end.count()) || l.end.count() > limits::kLongestAnimation || (l.end.count() >= 0.0 && l.end < l.start))
+        throw Error(which + " ends at " + show_number(l.end.count()) + " s: an end is finite, no earlier than its start (" +
+                    show_number(l.start.count()) + " s) and within a day, or negative for a label that runs to the next");
+    }
   // Labels in time order; an open end runs to the next label's start.
   std::vector<Label> labels;
   for (const Label& l : given)

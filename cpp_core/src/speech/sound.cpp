@@ -10,6 +10,7 @@
 #include <string>
 
 #include "rovis/core/error.hpp"
+#include "rovis/core/files.hpp"
 
 namespace rovis {
 namespace {
@@ -158,25 +159,18 @@ Sound resampled(const Sound& sound, int rate) {
 
 void write_wav(const std::filesystem::path& path, const Sound& sound) {
   require_rate(sound.rate, "the sound");
-  const std::filesystem::path partial = path.string() + ".partial";
-  {
+  write_file(path, [&](int descriptor) {
     SF_INFO info{};
     info.samplerate = sound.rate;
     info.channels = 1;
     info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
-    SoundFile file(sf_open(partial.c_str(), SFM_WRITE, &info));
+    SoundFile file(sf_open_fd(descriptor, SFM_WRITE, &info, SF_FALSE));  // write_file closes the descriptor
     if (!file) throw Error("cannot write " + path.string() + ": " + sf_strerror(nullptr));
     sf_command(file.get(), SFC_SET_CLIPPING, nullptr, SF_TRUE);
     const auto count = static_cast<sf_count_t>(sound.samples.size());
-    if (sf_writef_float(file.get(), sound.samples.data(), count) != count) {
-      const std::string reason = sf_strerror(file.get());
-      file.reset();
-      std::error_code ignored;
-      std::filesystem::remove(partial, ignored);  // a full disk leaves no half-written file behind
-      throw Error("cannot write " + path.string() + ": " + reason);
-    }
-  }
-  std::filesystem::rename(partial, path);
+    if (sf_writef_float(file.get(), sound.samples.data(), count) != count) throw Error("cannot write " + path.string() + ": " + sf_strerror(file.get()));
+    file.reset();  // the header's sizes are written on close
+  });
 }
 
 }  // namespace rovis

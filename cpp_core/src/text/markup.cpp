@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <charconv>
+#include <cmath>
 #include <optional>
 #include <unordered_map>
 
@@ -343,7 +344,8 @@ class ScriptParser {
     while (!text.empty() && text.back() == 's') text.pop_back();  // <pauză 0.5s>
     double value = 0.0;
     const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-    if (ec != std::errc() || ptr != text.data() + text.size() || text.empty()) return std::nullopt;
+    // from_chars reads "nan" and "inf": neither is a length or an intensity.
+    if (ec != std::errc() || ptr != text.data() + text.size() || text.empty() || !std::isfinite(value)) return std::nullopt;
     return value;
   }
 

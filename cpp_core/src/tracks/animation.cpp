@@ -5,6 +5,7 @@
 
 #include "rovis/coarticulation/context_rules.hpp"
 #include "rovis/core/error.hpp"
+#include "rovis/core/limits.hpp"
 
 namespace rovis {
 
@@ -32,10 +33,18 @@ Model parse_model(std::string_view name) {
 }
 
 namespace {
+// An animation is at most a day long (limits.hpp): thousands of long pause tags, or a cue at
+// 27:46:40, would otherwise ask for days of frames.
+void require_within_a_day(Seconds end) {
+  if (!(end.count() <= limits::kLongestAnimation))
+    throw Error("the animation would last " + show_number(end.count() / 3600.0) + " hours; at most " +
+                show_number(limits::kLongestAnimation / 3600.0) + " (check its pauses and times)");
+}
+
 std::vector<Segment> engine_segments(const Utterance& u, const AnimationSettings& settings) {
   const Inventory& inventory = Inventory::romanian();
-  double rate = settings.rate;
-  if (settings.syllables_per_second < 0.0) throw Error("syllables per second must be positive");
+  double rate = checked(settings.rate, limits::kRate, "the speech rate");
+  checked(settings.syllables_per_second, limits::kSyllablesPerSecond, "syllables per second");
   if (settings.syllables_per_second > 0.0) {
     // Measure the pace within words at rate 1, then scale to the asked one.
     const auto probe = time_segments(u, TimingSettings{1.0}, inventory);
@@ -47,6 +56,7 @@ std::vector<Segment> engine_segments(const Utterance& u, const AnimationSettings
   }
   std::vector<Segment> segments = time_segments(u, TimingSettings{rate}, inventory);
   if (settings.model == Model::Paper) apply_context_rules(segments, u);
+  require_within_a_day(segments.empty() ? Seconds{0.0} : segments.back().lips.t4);
   return segments;
 }
 }  // namespace
@@ -92,7 +102,9 @@ Tracks animate(const Utterance& u, const PhonemeTimes& times, const AnimationSet
                 std::to_string(times.end.size()) + " ends");
   for (std::size_t p = 0; p < n; ++p) {
     if (!(times.start[p] <= times.end[p]) || !std::isfinite(times.end[p].count()) || times.start[p].count() < 0.0)
-      throw Error("phoneme " + std::to_string(p) + " has the times " + std::to_string(times.start[p].count()) + " to " + std::to_string(times.end[p].count()));
+      throw Error("phoneme " + std::to_string(p) + " ('" + std::string(u.phonemes[p].ipa) + "') has the times " + show_number(times.start[p].count()) +
+                  " to " + show_number(times.end[p].count()) + " s: times must be finite, from 0, and end no earlier than they start");
+    if (p + 1 == n) require_within_a_day(times.end[p]);
     if (p > 0 && times.start[p] < times.start[p - 1] - Seconds{1e-6})
       throw Error("phoneme " + std::to_string(p) + " starts before phoneme " + std::to_string(p - 1));
   }
@@ -317,12 +329,13 @@ std::vector<float> Tracks::weights_at(Seconds time) const {
 }
 
 SampledTracks Tracks::sample(double fps, Seconds start, Seconds end) const {
-  if (!(fps > 0.0)) throw Error("fps must be positive");
+  checked(start.count(), {-limits::kLongestAnimation, limits::kLongestAnimation}, "the sampled range's start (seconds)");
   if (end < start) throw Error("the sampled range ends before it starts");
+  const std::size_t frames = sampled_frame_count(fps, (end - start).count());
   SampledTracks out;
   out.fps = fps;
   for (const auto& c : channels) out.channels.push_back(c.name);
-  out.frame_count = static_cast<std::size_t>(std::floor((end - start).count() * fps + 1e-9)) + 1;
+  out.frame_count = frames;
   const std::size_t n = channels.size();
   out.weights.assign(out.frame_count * n, 0.0f);
   // Sweep each channel through time: a cursor skips the occurrences that are over.

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "rovis/core/error.hpp"
+#include "rovis/core/limits.hpp"
 
 namespace rovis {
 namespace {
@@ -306,7 +307,9 @@ double evaluate_keys(const std::vector<Key>& keys, double time) {
 }
 
 std::vector<Key> fit_samples(double rate, std::span<const float> values, double tolerance) {
-  if (!(tolerance > 0.0)) throw Error("the key tolerance must be positive");
+  // Below a float's resolution of a weight more keys change nothing, and the fit would subdivide
+  // without end (limits.hpp).
+  checked(tolerance, limits::kTolerance, "the key tolerance");
   if (!(rate > 0.0)) throw Error("the sample rate must be positive");
   std::vector<Key> keys;
   if (values.empty()) return keys;
@@ -334,7 +337,9 @@ std::vector<Key> fit_samples(double rate, std::span<const float> values, double 
 }
 
 KeySet fit_keys(const Tracks& tracks, double tolerance) {
-  if (!(tolerance > 0.0)) throw Error("the key tolerance must be positive");
+  // Below a float's resolution of a weight more keys change nothing, and the fit would subdivide
+  // without end (limits.hpp).
+  checked(tolerance, limits::kTolerance, "the key tolerance");
   KeySet out;
   out.check_rate = kCheckRate;
   RampCache ramps(tolerance);

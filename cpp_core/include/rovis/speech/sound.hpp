@@ -48,7 +48,8 @@ Sound read_sound(const std::filesystem::path& path, int rate);
 // `sound` at `rate` (sinc resampling). Throws rovis::Error for a rate outside the range.
 Sound resampled(const Sound& sound, int rate);
 
-// 16-bit PCM WAV, written under a temporary name and renamed. Throws rovis::Error.
+// 16-bit PCM WAV, written as rovis::write_file writes (a temporary renamed when complete; links,
+// modes and devices respected). Throws rovis::Error.
 void write_wav(const std::filesystem::path& path, const Sound& sound);
 
 }  // namespace rovis
