@@ -178,7 +178,8 @@ Worker spawn_worker(const Options& o, unsigned index, const fs::path& log_dir) {
   posix_spawn_file_actions_adddup2(&actions, out[1], 1);
   posix_spawn_file_actions_adddup2(&actions, log_fd, 2);
   std::vector<std::string> args = {o.blender, "-b"};
-  if (!o.rig.empty()) args.push_back(o.rig.string());
+  // Absolute, so that a rig named "-P x.py" cannot read as Blender's option to run a script.
+  if (!o.rig.empty()) args.push_back(fs::absolute(o.rig).string());
   for (const char* a : {"--factory-startup", "--python-exit-code", "1", "--python"}) args.emplace_back(a);
   args.push_back(o.worker.string());
   for (const char* a : {"--", "--addon-dir"}) args.emplace_back(a);
@@ -375,7 +376,9 @@ int batch_command(int argc, char** argv) {
   Progress progress;
   progress.total = queue.size();
   for (const Clip& c : clips)
-    if (c.status == Status::kFailed) std::fprintf(stderr, "rovis batch: %s:%zu: %s: %s\n", o.script.c_str(), c.line, c.id.c_str(), c.error.c_str());
+    if (c.status == Status::kFailed)
+      std::fprintf(stderr, "rovis batch: %s:%zu: %s: %s\n", printable_text(o.script.string()).c_str(), c.line, printable_text(c.id).c_str(),
+                   printable_text(c.error).c_str());
   if (!queue.empty()) run_workers(o, clips, std::move(queue), progress);
   print_summary(clips, seconds_since(start));
   return std::any_of(clips.begin(), clips.end(), [](const Clip& c) { return c.status == Status::kFailed; }) ? 1 : 0;

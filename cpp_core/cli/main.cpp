@@ -1,4 +1,5 @@
 // build/bin/rovis: the command-line face of the core.
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
@@ -65,6 +66,7 @@ int phonemize_lines(bool json) {
         out = rovis::utterance_to_json(u);
       } else {
         out = line;
+        std::replace(out.begin(), out.end(), '\t', ' ');  // a TAB in the input would make a fourth column
         out += '\t';
         for (std::size_t k = 0; k < u.words.size(); ++k) {
           if (k > 0) out += ' ';
@@ -77,7 +79,7 @@ int phonemize_lines(bool json) {
         }
       }
     } catch (const rovis::InputError& e) {
-      std::fprintf(stderr, "rovis: line %zu: %s\n", line_number, e.what());
+      std::fprintf(stderr, "rovis: line %zu: %s\n", line_number, rovis::printable_text(e.what()).c_str());
       out = json ? "{}" : line + "\t\t";
       status = 1;
     }
@@ -133,7 +135,7 @@ int tracks_command(int argc, char** argv) {
   } else {  // word or phrase times from a label file: the engine stretches to fit them
     const rovis::LabelTiers labels = rovis::read_label_file(timing);
     const rovis::Alignment a = rovis::timing_from_labels(u, labels.words, labels.phones);
-    for (const rovis::Diagnostic& d : a.diagnostics) std::fprintf(stderr, "rovis: warning: %s\n", d.message.c_str());
+    for (const rovis::Diagnostic& d : a.diagnostics) std::fprintf(stderr, "rovis: warning: %s\n", rovis::printable_text(d.message).c_str());
     t = rovis::animate(u, a.times.phonemes, settings);
   }
   std::string out;
@@ -171,7 +173,7 @@ int main(int argc, char** argv) {
     if (command == "phonemize") {
       const bool json = argc == 3 && std::strcmp(argv[2], "--json") == 0;
       if (argc > 3 || (argc == 3 && !json)) {
-        std::fprintf(stderr, "rovis phonemize: unknown argument '%s'\n", argv[2]);
+        std::fprintf(stderr, "rovis phonemize: unknown argument '%s'\n", rovis::printable_text(argv[2]).c_str());
         return 2;
       }
       std::ios::sync_with_stdio(false);
@@ -182,16 +184,16 @@ int main(int argc, char** argv) {
     if (command == "speak") return rovis::cli::speak_command(argc, argv);
     if (command == "align") return rovis::cli::align_command(argc, argv);
   } catch (const std::invalid_argument& e) {  // bad options and numbers (rovis::parse_number)
-    std::fprintf(stderr, "rovis %.*s: %s\n", static_cast<int>(command.size()), command.data(), e.what());
+    std::fprintf(stderr, "rovis %.*s: %s\n", static_cast<int>(command.size()), command.data(), rovis::printable_text(e.what()).c_str());
     return 2;
   } catch (const rovis::Error& e) {  // unreadable text, bad settings, a broken data file
-    std::fprintf(stderr, "rovis: %s\n", e.what());
+    std::fprintf(stderr, "rovis: %s\n", rovis::printable_text(e.what()).c_str());
     return 1;
   } catch (const std::exception& e) {  // batch: a file that cannot be written, Blender missing
-    std::fprintf(stderr, "rovis %.*s: %s\n", static_cast<int>(command.size()), command.data(), e.what());
+    std::fprintf(stderr, "rovis %.*s: %s\n", static_cast<int>(command.size()), command.data(), rovis::printable_text(e.what()).c_str());
     return 1;
   }
-  if (!command.empty()) std::fprintf(stderr, "rovis: unknown command '%.*s'\n\n", static_cast<int>(command.size()), command.data());
+  if (!command.empty()) std::fprintf(stderr, "rovis: unknown command '%s'\n\n", rovis::printable_text(command).c_str());
   print(stderr, kUsage);
   return 2;
 }

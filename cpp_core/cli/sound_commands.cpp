@@ -76,7 +76,7 @@ int write_outputs(const Outputs& o, const Utterance& u, const Alignment& a, cons
   if (o.wav && synthesis != nullptr) write_wav(*o.wav, synthesis->sound);
   for (const auto& [path, content] : files) write_atomically(path, content);
   if (!o.json && !o.textgrid && !o.labels && !o.tracks && !o.wav) std::fwrite(json.data(), 1, json.size(), stdout);
-  for (const Diagnostic& d : a.diagnostics) std::fprintf(stderr, "rovis: warning: %s\n", d.message.c_str());
+  for (const Diagnostic& d : a.diagnostics) std::fprintf(stderr, "rovis: warning: %s\n", printable_text(d.message).c_str());
   return 0;
 }
 

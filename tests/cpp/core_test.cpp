@@ -72,6 +72,29 @@ TEST(EmbeddedData, EveryDataFileIsEmbeddedAndNonEmpty) {
   EXPECT_THROW(require_embedded_file("no-such-file.tsv"), DataError);
 }
 
+// A message that echoes the user's text can neither command a terminal nor reorder its line, and
+// a megabyte-long line is not echoed whole (it made a 2.6 MB message).
+TEST(InputError, ShowsNoEscapesNoBidiOverridesAndAShortSnippet) {
+  const std::string text = "Bună \x1b]0;pwned\x07 ziua \xE2\x80\xAE<x";
+  const InputError e(text, text.find('<'), "unknown tag <\x1b[31mx>");
+  for (const std::string& shown : {std::string(e.what()), e.snippet(), e.reason()}) {
+    EXPECT_EQ(shown.find('\x1b'), std::string::npos) << shown;
+    EXPECT_EQ(shown.find('\x07'), std::string::npos) << shown;
+    EXPECT_EQ(shown.find("\xE2\x80\xAE"), std::string::npos) << "the right-to-left override";
+  }
+  // The caret still stands under the '<' (each hidden character takes its one column).
+  const std::string snippet = e.snippet();
+  const std::size_t caret = snippet.rfind('^') - snippet.rfind('\n') - 1;
+  EXPECT_EQ(caret, 2u + e.where().column - 1);
+  const std::string long_line = std::string(1'300'000, 'a') + " <bad";
+  const InputError cut(long_line, long_line.find('<'), "unclosed tag");
+  EXPECT_LT(std::string(cut.what()).size(), 200u);
+  EXPECT_EQ(cut.snippet().rfind("  \xE2\x80\xA6" "aaa", 0), 0u) << "an ellipsis where the line was cut";
+  EXPECT_NE(cut.snippet().find("a <bad"), std::string::npos);
+  const std::string cut_snippet = cut.snippet();
+  EXPECT_EQ(cut_snippet.substr(cut_snippet.rfind('\n') + 1).size(), 2u + 1u + 40u + 1u) << "the caret under the '<'";
+}
+
 // Every number a user types is read whole and finite (docs/limits.md): a hostile-input table.
 TEST(Limits, NumbersAreParsedStrictlyWithTheSettingNamed) {
   struct Case {

@@ -20,10 +20,10 @@ def wav_seconds(path):
         return f.getnframes() / f.getframerate()
 
 
-def _run(command):
+def _run(command, stdin=None):
     if shutil.which(command[0]) is None:
         raise RuntimeError(f"{command[0]} is not installed (scripts/bootstrap installs it)")
-    done = subprocess.run(command, capture_output=True, text=True)
+    done = subprocess.run(command, capture_output=True, text=True, input=stdin if stdin is not None else "")
     if done.returncode != 0:
         raise RuntimeError(f"{command[0]} failed: {done.stderr.strip()[-300:]}")
 
@@ -34,8 +34,13 @@ def speak(text, path, seconds=None, voice="ro"):
     words = spoken_text(text)
     if not words:
         raise ValueError("there is no text to speak")
+    if not re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9_+-]*", voice or ""):
+        raise ValueError(f"{voice!r} is not an espeak-ng voice name (ro, ro+m3, ro+f2...)")
+    # The text goes on stdin and every path is absolute, so that nothing the user typed can read
+    # as an option: a line "-f/etc/hostname" was spoken from that file, "-w..." hung a batch.
+    path = os.path.abspath(path)
     raw = path + ".espeak.wav"
-    _run(["espeak-ng", "-v", voice, "-w", raw, words])
+    _run(["espeak-ng", "-v", voice, "-w", raw, "--stdin"], stdin=words)
     try:
         length = wav_seconds(raw)
         if not seconds or abs(length - seconds) < 0.02:

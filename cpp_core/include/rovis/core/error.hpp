@@ -19,10 +19,16 @@ struct TextPosition {
 // Where `byte_offset` falls in `text` (offsets past the end clamp to the end).
 TextPosition locate(std::string_view text, std::size_t byte_offset);
 
-// The line that holds `byte_offset`, and a caret under its column:
+// The line that holds `byte_offset` (about 80 characters of it round the column, made printable),
+// and a caret under its column:
 //   "Azi a <plouat"
 //   "      ^"
 std::string caret_snippet(std::string_view text, std::size_t byte_offset);
+
+// `text` safe to print: valid UTF-8, with every control character but the newline and the tab, and every
+// bidirectional mark or override, shown as U+FFFD, so that a message echoing the user's text can
+// neither send a terminal an escape sequence nor reorder the line it sits in.
+std::string printable_text(std::string_view text);
 
 class Error : public std::runtime_error {
  public:
