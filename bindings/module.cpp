@@ -3,11 +3,24 @@
 #include <pybind11/pybind11.h>
 
 #include "declare.hpp"
+#include "rovis/core/limits.hpp"
 #include "rovis/core/version.hpp"
 
 PYBIND11_MODULE(_rovis, m) {
   m.doc() = "RoVis native core: Romanian text to visual-speech tracks";
   m.attr("__version__") = std::string(rovis::version());
+  // The core's limits (rovis/core/limits.hpp), for callers that check before they call.
+  namespace limits = rovis::limits;
+  pybind11::dict ranges;
+  ranges["fps"] = pybind11::make_tuple(limits::kFps.lowest, limits::kFps.highest);
+  ranges["tolerance"] = pybind11::make_tuple(limits::kTolerance.lowest, limits::kTolerance.highest);
+  ranges["rate"] = pybind11::make_tuple(limits::kRate.lowest, limits::kRate.highest);
+  ranges["syllables_per_second"] = pybind11::make_tuple(limits::kSyllablesPerSecond.lowest, limits::kSyllablesPerSecond.highest);
+  ranges["words_per_minute"] = pybind11::make_tuple(limits::kWordsPerMinute.lowest, limits::kWordsPerMinute.highest);
+  ranges["longest_animation"] = limits::kLongestAnimation;
+  ranges["most_frames"] = limits::kMostFrames;
+  ranges["longest_word"] = limits::kLongestWord;
+  m.attr("limits") = ranges;
   rovis::bindings::declare_errors(m);
   rovis::bindings::declare_text(m);
   rovis::bindings::declare_phonology(m);

@@ -17,7 +17,7 @@ def register():
     import bpy
 
     from . import operators, properties, translations, ui
-    from .adapters import caption
+    from .adapters import caption, preview
 
     properties.register()
     for cls in (*operators.classes, *ui.classes):
@@ -27,9 +27,10 @@ def register():
     for menu, draw in operators.menus:
         menu.append(draw)
     caption.register()
+    # Blender 3.4 has no animation_playback_post: there a Preview polls with a timer (adapters/preview.py).
     playback = getattr(bpy.app.handlers, "animation_playback_post", None)
-    if playback is not None and operators.restore_speed not in playback:
-        playback.append(operators.restore_speed)
+    if playback is not None and preview.restore not in playback:
+        playback.append(preview.restore)
     translations.register(__name__)
 
 
@@ -37,12 +38,13 @@ def unregister():
     import bpy
 
     from . import operators, properties, translations, ui
-    from .adapters import caption
+    from .adapters import caption, preview
 
     translations.unregister(__name__)
     playback = getattr(bpy.app.handlers, "animation_playback_post", None)
-    if playback is not None and operators.restore_speed in playback:
-        playback.remove(operators.restore_speed)
+    if playback is not None and preview.restore in playback:
+        playback.remove(preview.restore)
+    preview.unregister()
     caption.unregister()
     for menu, draw in operators.menus:
         menu.remove(draw)

@@ -6,6 +6,7 @@
     rovis.set_cutaway(head, True)
     summary = rovis.generate(head, "<vesel> Bună ziua! <vesel>", rate=0.8)
     rovis.export_gltf(head, "/tmp/hello.glb")   # also export_fbx
+    rovis.bake_circular(head)                      # arcs into //rovis_cache/ (allow_large=True over 1 GiB)
     rovis.clear(head)
 
     avatar = bpy.data.objects["Armature"]          # any part of your own character

@@ -3,6 +3,18 @@ import bpy
 from bpy_extras.io_utils import ExportHelper
 
 from . import logic, native
+from .logic import hidden
+
+
+def shown(context, message, error=None):
+    """`message` as it may show: with the text hidden (lip-reading practice), an error at a
+    place in the text gives only the place, and any word of the hidden text becomes dots."""
+    settings = context.scene.rovis
+    if not settings.hide_text:
+        return message
+    if error is not None and hasattr(error, "line"):  # the message quotes the text around the place
+        return f"{error.line}:{error.column}: the hidden text cannot be read there"
+    return hidden.redact(message, settings.secret)
 
 
 class ActiveObjectOperator:
@@ -28,9 +40,11 @@ class ROVIS_OT_describe_text(bpy.types.Operator):
         try:
             summary = logic.describe_text(native.require_core(), self.text)
         except (ValueError, RuntimeError) as error:  # rovis.InputError is a ValueError
-            self.report({"ERROR"}, str(error))
+            self.report({"ERROR"}, shown(context, str(error), error))
             return {"CANCELLED"}
-        self.report({"INFO"}, logic.format_summary(summary).splitlines()[0])
+        for warning in summary.warnings:
+            self.report({"WARNING"}, shown(context, warning))
+        self.report({"INFO"}, shown(context, logic.format_summary(summary).splitlines()[0]))
         return {"FINISHED"}
 
 
@@ -74,33 +88,30 @@ class ROVIS_OT_generate(ActiveObjectOperator, bpy.types.Operator):
 
         settings = context.scene.rovis
         text = self.text or settings.spoken_text()
+        options = dict(rate=settings.rate, model=settings.model, emotion_intensity=settings.emotion_intensity,
+                       blinks=settings.blinks, seed=settings.seed, density=settings.density,
+                       on_missing="skip" if settings.skip_missing else "error",
+                       caption_mode="NONE" if settings.hide_text else settings.caption,
+                       caption_display=settings.caption_display)
         try:
+            # The panel's settings are checked before Align may add markers or a sound.
+            generate.check_settings(frame_start=settings.frame_start, **options)
             timing, frame_start = audio.stored_timing(context.scene, text)
-            result = generate.generate(
-                context.active_object, text, rate=settings.rate, model=settings.model,
-                emotion_intensity=settings.emotion_intensity, blinks=settings.blinks, seed=settings.seed,
-                frame_start=frame_start, density=settings.density, timing=timing,
-                preset=None if settings.preset == "AUTO" else settings.preset,
-                on_missing="skip" if settings.skip_missing else "error",
-                caption_mode="NONE" if settings.hide_text else settings.caption,
-                caption_display=settings.caption_display)
+            result = generate.generate(context.active_object, text, frame_start=frame_start, timing=timing,
+                                       preset=None if settings.preset == "AUTO" else settings.preset, **options)
         except (ValueError, RuntimeError) as error:  # InputError and MappingError are ValueErrors
-            message = str(error)
-            if settings.hide_text and not self.text and hasattr(error, "line"):
-                # The message quotes the text; hidden, only the place may show.
-                message = f"{error.line}:{error.column}: the hidden text cannot be read there"
-            self.report({"ERROR"}, message)
+            self.report({"ERROR"}, shown(context, str(error), error))
             return {"CANCELLED"}
         for warning in result["diagnostics"]:
-            self.report({"WARNING"}, warning)
+            self.report({"WARNING"}, shown(context, warning))
         keys = [s for s in result["skipped"] if not s.startswith(("emotion.", "eyes.", "tongue", "brows.", "mouth."))]
         if keys:
-            self.report({"WARNING"}, "skipped shape keys the rig lacks: " + ", ".join(keys))
+            self.report({"WARNING"}, shown(context, "skipped shape keys the rig lacks: " + ", ".join(keys)))
         if result["overrides"]:
-            self.report({"INFO"}, "your keys override RoVis's on: " + "; ".join(result["overrides"]))
-        self.report({"INFO"}, f"RoVis: {result['keys']} keys on {result['curves']} shape keys of "
-                              f"{', '.join(result['meshes'])}, frames {result['frame_start']}-{result['frame_end']:.0f}; "
-                              f"preset {result['reason']}")
+            self.report({"INFO"}, shown(context, "your keys override RoVis's on: " + "; ".join(result["overrides"])))
+        self.report({"INFO"}, shown(context, f"RoVis: {result['keys']} keys on {result['curves']} shape keys of "
+                                             f"{', '.join(result['meshes'])}, frames {result['frame_start']}-"
+                                             f"{result['frame_end']:.0f}; preset {result['reason']}"))
         return {"FINISHED"}
 
 
@@ -118,15 +129,12 @@ class ROVIS_OT_align(bpy.types.Operator):
         try:
             result = audio.align(context.scene, settings.spoken_text())
         except (ValueError, RuntimeError) as error:  # the core's Error and DataError, bad settings
-            message = str(error)
-            if settings.hide_text and hasattr(error, "line"):
-                message = f"{error.line}:{error.column}: the hidden text cannot be read there"
-            self.report({"ERROR"}, message)
+            self.report({"ERROR"}, shown(context, str(error), error))
             return {"CANCELLED"}
         for warning in result["diagnostics"]:
             if settings.hide_text:  # the aligner names the words that fit worst; hidden, they may not show
                 warning = warning.split("; the words that fit worst:")[0]
-            self.report({"WARNING"}, warning)
+            self.report({"WARNING"}, shown(context, warning))
         if result.get("low_confidence"):
             unsure = f"{len(result['low_confidence'])} words" if settings.hide_text else ", ".join(result["low_confidence"])
             self.report({"WARNING"}, "RoVis is unsure of: " + unsure)
@@ -143,25 +151,10 @@ class ROVIS_OT_preview(bpy.types.Operator):
     speed: bpy.props.FloatProperty(name="Speed", default=1.0, min=0.05, max=1.0)
 
     def execute(self, context):
-        scene = context.scene
-        screen = context.screen
-        if screen is not None and screen.is_animation_playing:
-            bpy.ops.screen.animation_cancel(restore_frame=False)
-        # Slower playback by a longer frame: fps_base, put back when playback stops.
-        scene["rovis_fps_base"] = scene.get("rovis_fps_base", scene.render.fps_base)
-        scene.render.fps_base = scene["rovis_fps_base"] / self.speed
-        scene.frame_set(scene.rovis.frame_start)
-        if screen is not None:
-            bpy.ops.screen.animation_play()
+        from .adapters import preview
+
+        preview.start(context.scene, self.speed)
         return {"FINISHED"}
-
-
-@bpy.app.handlers.persistent
-def restore_speed(scene, *args):
-    base = scene.get("rovis_fps_base")
-    if base is not None:
-        scene.render.fps_base = base
-        del scene["rovis_fps_base"]
 
 
 class ROVIS_OT_clear(ActiveObjectOperator, bpy.types.Operator):
@@ -173,7 +166,11 @@ class ROVIS_OT_clear(ActiveObjectOperator, bpy.types.Operator):
     def execute(self, context):
         from .adapters import generate
 
-        cleared = generate.clear(context.active_object)
+        try:
+            cleared = generate.clear(context.active_object)
+        except (ValueError, RuntimeError) as error:  # a linked character
+            self.report({"ERROR"}, str(error))
+            return {"CANCELLED"}
         self.report({"INFO"}, f"RoVis: cleared {', '.join(cleared) or 'nothing'}")
         return {"FINISHED"}
 
@@ -296,29 +293,41 @@ def draw_export_menu(self, context):
     self.layout.operator(ROVIS_OT_export_fbx.bl_idname)
 
 
-def circular_cache_path(obj):
-    """Where an object's circular bake goes: beside the .blend (relative, so it travels with
-    it), or in the temporary folder for an unsaved file."""
-    name = bpy.path.clean_name(obj.name)
-    if bpy.data.filepath:
-        return f"//rovis_cache/{name}.pc2"
-    import tempfile
-
-    return f"{tempfile.gettempdir()}/rovis_cache/{name}.pc2"
-
-
 class ROVIS_OT_bake_circular(ActiveObjectOperator, bpy.types.Operator):
     """Bake the shape-key animation with circular (volume-keeping) arcs into a point cache played by a Mesh Cache modifier"""
 
     bl_idname = "rovis.bake_circular"
     bl_label = "Bake Circular"
 
+    allow_large: bpy.props.BoolProperty(name="Allow a large bake", default=False, options={"HIDDEN", "SKIP_SAVE"},
+                                        description="Write a point cache over 1 GiB (the button asks first)")
+
+    def invoke(self, context, event):
+        from .adapters import circular
+        from .logic import point_cache
+
+        obj = context.active_object
+        try:
+            size = circular.bake_size(obj)
+        except (ValueError, RuntimeError) as error:
+            self.report({"ERROR"}, str(error))
+            return {"CANCELLED"}
+        if size > point_cache.LARGE:  # asked, not refused: the user sees the size and confirms
+            self.allow_large = True
+            message = f"Write a {size / 1e9:.1f} GB point cache?"
+            try:  # 4.1+ shows a message; 3.4's dialog has only the operator's name
+                return context.window_manager.invoke_confirm(self, event, title="Bake Circular", message=message)
+            except TypeError:
+                self.report({"WARNING"}, message)
+                return context.window_manager.invoke_confirm(self, event)
+        return self.execute(context)
+
     def execute(self, context):
         from .adapters import circular
 
         obj = context.active_object
         try:
-            summary = circular.bake_point_cache(obj, circular_cache_path(obj))
+            summary = circular.bake_point_cache(obj, allow_large=self.allow_large)
         except (ValueError, RuntimeError, OSError) as error:
             self.report({"ERROR"}, str(error))
             return {"CANCELLED"}
@@ -333,7 +342,7 @@ def _update_interpolation(obj, context):
         circular.unbake(obj)
     elif obj.type == "MESH" and obj.data.shape_keys is not None:
         try:
-            circular.bake_point_cache(obj, circular_cache_path(obj))
+            circular.bake_point_cache(obj)
         except (ValueError, RuntimeError, OSError) as error:  # an update cannot report: Bake Circular does
             print(f"RoVis: circular bake of '{obj.name}' failed: {error}")
 

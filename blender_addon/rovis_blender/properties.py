@@ -38,7 +38,7 @@ class RoVisSettings(bpy.types.PropertyGroup):
                                           description="A Text datablock for long dialogue (used when set)")
     rate: bpy.props.FloatProperty(name="Speech rate", default=1.0, min=0.1, max=4.0,
                                   description="1 is the Romanian default (about 5 syllables a second)")
-    frame_start: bpy.props.IntProperty(name="Start frame", default=1)
+    frame_start: bpy.props.IntProperty(name="Start frame", default=1, min=-1048574, max=1048574)  # Blender's frames
     emotion_intensity: bpy.props.FloatProperty(name="Emotion", default=1.0, min=0.0, max=1.0, subtype="FACTOR")
     blinks: bpy.props.BoolProperty(name="Blinks", default=True)
     seed: bpy.props.IntProperty(name="Seed", default=1, min=0, description="The same seed gives the same blinks")

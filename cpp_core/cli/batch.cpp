@@ -27,6 +27,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_set>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -109,6 +110,7 @@ std::vector<Clip> read_dialogue(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument("cannot read " + path.string());
   std::vector<Clip> clips;
+  std::unordered_set<std::string> ids;
   std::string line;
   for (std::size_t number = 1; std::getline(in, line); ++number) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -127,7 +129,7 @@ std::vector<Clip> read_dialogue(const fs::path& path) {
     } else if (!is_safe_id(clip.id)) {
       clip.status = Status::kFailed;
       clip.error = "the id names the output files: letters, digits, '.', '_' and '-' only";
-    } else if (std::any_of(clips.begin(), clips.end(), [&](const Clip& c) { return c.id == clip.id; })) {
+    } else if (!ids.insert(clip.id).second) {  // a set: comparing with every earlier line was quadratic
       clip.status = Status::kFailed;
       clip.error = "the id is used on an earlier line";
     }

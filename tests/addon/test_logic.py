@@ -349,3 +349,73 @@ def test_only_the_markers_rovis_made_and_nobody_touched_are_replaced():
     assert audio.decode_made(audio.encode_made(made)) == made
     scene_markers = [("bună", 10), ("ziua", 18), ("cue: door", 3)]  # the user moved "ziua"
     assert audio.ours(scene_markers, made) == [("bună", 10)]
+
+
+@pytest.mark.parametrize("name, value", [("fps", float("inf")), ("fps", float("nan")), ("fps", 1e19), ("fps", 0),
+                                         ("frame_start", float("nan")), ("frame_start", 1e12),
+                                         ("tolerance", 1e-300), ("tolerance", float("nan")), ("density", "sparse")])
+def test_key_settings_outside_their_range_are_named_errors(name, value):
+    settings = logic.keyplan.Settings(fps=24)
+    setattr(settings, name, value)
+    with pytest.raises(ValueError, match=rf"^{name} must be"):
+        settings.check()
+
+
+@pytest.mark.parametrize("name, value", [("rate", float("nan")), ("rate", 100.0), ("syllables_per_second", 1e6),
+                                         ("model", "fast"), ("emotion_intensity", -1.0), ("seed", -1), ("seed", 1.5),
+                                         ("blinks", "yes"), ("on_missing", "ignore")])
+def test_speech_settings_outside_their_range_are_named_errors(name, value):
+    good = dict(rate=1.0, syllables_per_second=0.0, model="paper", emotion_intensity=1.0, blinks=True, seed=1,
+                on_missing="error")
+    logic.limits.check_speech(**good)
+    with pytest.raises(ValueError, match=rf"^{name} must be"):
+        logic.limits.check_speech(**{**good, name: value})
+
+
+def test_an_animation_may_not_end_past_blenders_last_frame():
+    logic.limits.check_end_frame(1048574)
+    with pytest.raises(ValueError, match="past Blender's last frame 1,048,574"):
+        logic.limits.check_end_frame(1048575)
+
+
+def test_point_caches_of_alike_names_are_different_files():
+    from rovis_blender.logic import point_cache
+
+    names = {point_cache.cache_file_name(n) for n in ("Ana/1", "Ana_1", "Ana:1", "ana_1")}
+    assert len(names) == 4 and all(n.startswith(("Ana_1-", "ana_1-")) and n.endswith(".pc2") and "/" not in n for n in names)
+    assert point_cache.cache_file_name("Ana/1") == point_cache.cache_file_name("Ana/1"), "stable: a bake again overwrites its own"
+    assert point_cache.cache_file_name("..")[0] != "."
+
+
+def test_a_bake_over_a_gibibyte_needs_allow_large():
+    from rovis_blender.logic import point_cache
+
+    assert point_cache.pc2_bytes(10, 100) == 32 + 10 * 100 * 12
+    assert point_cache.check_size(1000, 5000) == 32 + 1000 * 5000 * 12
+    with pytest.raises(ValueError, match="allow_large=True"):
+        point_cache.check_size(100_000, 5000)
+    assert point_cache.check_size(100_000, 5000, allow_large=True) > point_cache.LARGE
+
+
+@pytest.mark.parametrize("stored", [None, 7, "", "{not json", "[1, 2]", '{"start": 1}', '{"start": 1, "fps": 0, "entries": []}',
+                                    '{"start": 1, "fps": 24, "entries": 5}', '{"start": 1, "fps": 24, "entries": [[0, 1]]}',
+                                    '{"start": "a", "fps": 24, "entries": []}', '{"start": 1, "fps": NaN, "entries": []}'])
+def test_a_broken_stored_caption_is_ignored(stored):
+    assert logic.caption.parse_stored(stored) is None
+
+
+def test_a_stored_caption_reads_back():
+    start, fps, display, entries = logic.caption.parse_stored(
+        '{"start": 1, "fps": 24, "display": "OVERLAY", "entries": [[0.5, 0.9, "ziua"], [0.0, 0.4, "Bună"]]}')
+    assert (start, fps, display) == (1, 24, "OVERLAY") and logic.caption.caption_at(entries, 0.2) == "Bună"
+
+
+def test_hidden_words_are_redacted_and_markers_numbered():
+    from rovis_blender.logic import audio, hidden
+
+    message = "skipped 'Mămăligă!' near mămăligă; the rig lacks viseme.a"
+    assert hidden.redact(message, "mămăligă caldă") == "skipped '•••!' near •••; the rig lacks viseme.a"
+    assert hidden.redact(message, "") == message
+    assert hidden.redact("1:16 skipped a non-speech symbol: 😀", "caldă 😀") == "1:16: a note on the hidden text (not shown)"
+    words = [{"text": "bună", "start": 0.0}, {"text": "ziua", "start": 0.6}]
+    assert audio.word_markers(words, 5, 25, hidden=True) == [("#1", 5), ("#2", 20)]

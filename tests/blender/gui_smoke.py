@@ -1,6 +1,7 @@
 """The add-on in a real Blender window (under Xvfb): install the zip, open the RoVis tab, draw
 the panel, Add the head and Generate from the panel's operators, see the caption overlay drawn,
-undo it, take a screenshot.
+undo it, take a screenshot; then Preview at 1/4 speed, stop playback and see the scene's speed
+come back (in 3.4, which has no animation_playback_post, by RoVis's timer).
 
     xvfb-run -a -s "-screen 0 1280x1024x24" blender --factory-startup --python tests/blender/gui_smoke.py -- --zip Z --out DIR
 
@@ -115,13 +116,51 @@ def run():
     return shot
 
 
+def in_the_view(call):
+    window = bpy.context.window_manager.windows[0]
+    area, _region = view3d(window)
+    with bpy.context.temp_override(window=window, area=area, region=area.regions[-1]):
+        return call()
+
+
+def checked(step):
+    """A timer step whose failure ends the process non-zero."""
+    def run_step():
+        try:
+            return step()
+        except Exception:  # noqa: BLE001 - every failure must end the process non-zero
+            traceback.print_exc()
+            finish(1, "FAILED")
+    return run_step
+
+
+def preview_plays_slowed(shot):
+    scene = bpy.context.scene
+    base = scene.render.fps_base
+    if in_the_view(lambda: bpy.ops.rovis.preview(speed=0.25)) != {"FINISHED"}:
+        raise RuntimeError("Preview failed")
+    if not bpy.context.window_manager.windows[0].screen.is_animation_playing or abs(scene.render.fps_base - 4 * base) > 1e-6:
+        raise RuntimeError(f"Preview at 1/4 does not play slowed (fps_base {scene.render.fps_base})")
+
+    def stop():
+        in_the_view(lambda: bpy.ops.screen.animation_cancel(restore_frame=False))
+        bpy.app.timers.register(checked(restored), first_interval=1.0)
+
+    def restored():
+        if abs(scene.render.fps_base - base) > 1e-6 or "rovis_fps_base" in scene:
+            raise RuntimeError(f"the scene's speed did not come back after playback stopped (fps_base {scene.render.fps_base})")
+        finish(0, f"panel drawn, Generate and undo worked, Preview's speed came back, screenshot {shot}")
+
+    bpy.app.timers.register(checked(stop), first_interval=1.0)
+
+
 def start():
     try:
         shot = run()
+        preview_plays_slowed(shot)
     except Exception:  # noqa: BLE001 - every failure must end the process non-zero
         traceback.print_exc()
         finish(1, "FAILED")
-    finish(0, f"panel drawn, Generate and undo worked, screenshot {shot}")
 
 
 bpy.app.timers.register(start, first_interval=1.0)

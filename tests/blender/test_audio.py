@@ -112,3 +112,20 @@ def test_a_sound_file_joins_the_sequencer_linked_not_packed(api, core, tmp_path)
     strip = next(s for s in sound_strips(scene) if s.name == "RoVis voice")
     assert strip.frame_start == 5 and strip.sound.packed_file is None, "the actor's file stays linked"
     assert abs({m.name: m.frame for m in scene.timeline_markers}["astăzi"] - (5 + truth.words[3]["start"] * 24)) <= 1.0
+
+
+def test_align_of_a_hidden_text_numbers_its_markers_and_reports_no_word(api, capfd):
+    scene, head = fresh_scene(api)
+    settings = scene.rovis
+    settings.hide_text, settings.secret, settings.audio_source = True, "Mămăligă caldă, copii! 😀", "VOICE"
+    capfd.readouterr()
+    assert bpy.ops.rovis.align() == {"FINISHED"}
+    assert sorted(m.name for m in scene.timeline_markers) == ["#1", "#2", "#3"]
+    settings.audio_source = "LABELS"
+    with pytest.raises(RuntimeError) as error:
+        bpy.ops.rovis.align()  # no label file chosen
+    out = capfd.readouterr()
+    shown = (out.out + out.err + str(error.value) + settings.audio_markers).casefold()
+    assert "words timed" in shown, "the reports were seen"
+    assert not {"mămăligă", "caldă", "copii", "😀"} & set(shown.replace(",", " ").split()), shown
+    settings.hide_text = False

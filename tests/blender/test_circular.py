@@ -3,6 +3,7 @@ into a point cache that a Mesh Cache modifier plays, frame for frame what the co
 (and not Blender's straight lines); Linear takes it away and leaves the user's modifiers."""
 import bpy
 import numpy as np
+import pytest
 
 
 def test_circular_plays_the_cores_arcs_and_linear_comes_back(api, addon, evaluated, tmp_path):
@@ -77,3 +78,54 @@ def test_a_baked_copy_carries_the_arcs_into_gltf(api, addon, tmp_path):
     points, frame12 = np.concatenate(positions), np.concatenate([d["frame 12"] for d in deltas])
     nearest = int(np.argmin(np.linalg.norm(points - basis[moved] @ to_gltf, axis=1)))
     assert np.linalg.norm(points[nearest] + frame12[nearest] - expected[moved] @ to_gltf) < 1e-5
+
+
+def test_caches_of_alike_names_are_apart_and_travel_with_the_blend(api, tmp_path):
+    import os
+
+    bpy.ops.wm.read_homefile(use_empty=True)
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end = 1, 8
+    bpy.ops.wm.save_as_mainfile(filepath=str(tmp_path / "scene.blend"))
+    paths = []
+    for name in ("Ana/1", "Ana_1"):
+        head = api.add_head(name=name, level=0)
+        api.generate(head, "ma", density="frames", frame_start=1, blinks=False)
+        bpy.context.view_layer.objects.active = head
+        assert bpy.ops.rovis.bake_circular() == {"FINISHED"}
+        path = head.modifiers["RoVis Circular"].filepath
+        assert path.startswith("//rovis_cache/") and path.endswith(".pc2"), "relative: the cache travels with the .blend"
+        assert os.path.isfile(bpy.path.abspath(path))
+        paths.append(path)
+    assert paths[0] != paths[1], "Ana/1 and Ana_1 must not overwrite each other's cache"
+
+
+def test_an_oversized_bake_is_refused_unless_allowed(api, tmp_path):
+    bpy.ops.wm.read_homefile(use_empty=True)
+    head = api.add_head(name="RoVis Head", level=0)
+    api.generate(head, "ma", density="frames", frame_start=1, blinks=False)
+    path = tmp_path / "big.pc2"
+    with pytest.raises(ValueError, match="allow_large=True"):
+        api.bake_circular(head, str(path), 1, 1_000_000)
+    with pytest.raises(ValueError, match="frame_end must be a number from"):
+        api.bake_circular(head, str(path), 1, 1e12)
+    bpy.context.scene.frame_end = 1_000_000
+    bpy.context.view_layer.objects.active = head
+    with pytest.raises(RuntimeError, match="GB"):
+        bpy.ops.rovis.bake_circular()  # from a script there is no dialog to confirm in: refused
+    assert not path.exists() and "RoVis Circular" not in head.modifiers
+
+
+def test_a_failed_bake_leaves_no_half_made_modifier(api, addon, tmp_path, monkeypatch):
+    bpy.ops.wm.read_homefile(use_empty=True)
+    head = api.add_head(name="RoVis Head", level=0)
+    api.generate(head, "ma", density="frames", frame_start=1, blinks=False)
+    circular = importlib_module(addon, "adapters.circular")
+
+    def fail(obj, modifier):
+        raise RuntimeError("the modifier could not move")
+
+    monkeypatch.setattr(circular, "_move_first", fail)
+    with pytest.raises(RuntimeError, match="could not move"):
+        api.bake_circular(head, str(tmp_path / "head.pc2"), 1, 5)
+    assert "RoVis Circular" not in head.modifiers

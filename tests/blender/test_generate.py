@@ -319,7 +319,7 @@ def test_preview_slows_playback_and_the_speed_comes_back(addon, head):
     assert scene.render.fps_base == pytest.approx(4.0) and scene.frame_current == scene.rovis.frame_start
     assert bpy.ops.rovis.preview(speed=0.5) == {"FINISHED"}
     assert scene.render.fps_base == pytest.approx(2.0), "speeds do not compound"
-    addon.operators.restore_speed(scene)  # what the end of playback runs
+    importlib.import_module(addon.__name__ + ".adapters.preview").restore(scene)  # what the end of playback runs
     assert scene.render.fps_base == pytest.approx(1.0)
 
 
@@ -335,3 +335,176 @@ def test_emotion_masks_on_another_rig_start_from_its_upper_face_group(api):
     blocks = obj.data.shape_keys.key_blocks
     assert blocks["browInnerUp"].vertex_group == "rovis.mask.browInnerUp", "an emotion target of the ARKit preset"
     assert blocks["jawOpen"].vertex_group == "", "speech keys stay unmasked"
+
+
+def scene_state(scene):
+    """Everything a Generate writes, to compare before and after a call that must change nothing:
+    every action and its keys, every shape-key datablock's active action and NLA stack, the
+    markers, sound strips, the caption and the frame range."""
+    editor = scene.sequence_editor
+    strips = () if editor is None else editor.strips_all if hasattr(editor, "strips_all") else editor.sequences_all  # 5.x renamed
+    state = {"frames": (scene.frame_start, scene.frame_end), "caption": scene.get("rovis_caption"),
+             "markers": sorted((m.name, m.frame) for m in scene.timeline_markers), "strips": sorted(s.name for s in strips),
+             "fps": (scene.render.fps, scene.render.fps_base)}
+    for action in bpy.data.actions:
+        state["action " + action.name] = (action.get("rovis"), {
+            name: [tuple(p.co) for p in fc.keyframe_points] for name, fc in _animation().curves(action).items()})
+    for key in bpy.data.shape_keys:
+        data = key.animation_data
+        state["key " + key.name] = None if data is None else (
+            data.action.name if data.action else None,
+            [(t.name, t.mute, [(s.name, s.action.name if s.action else None, s.frame_start, s.frame_end) for s in t.strips])
+             for t in data.nla_tracks])
+    return state
+
+
+BAD_SETTINGS = [("fps", float("inf")), ("fps", float("nan")), ("fps", 1e19), ("fps", 0), ("frame_start", float("nan")),
+                ("frame_start", 1e12), ("tolerance", 1e-300), ("tolerance", float("nan")), ("rate", float("nan")),
+                ("rate", 1e6), ("syllables_per_second", 1e9), ("emotion_intensity", -1.0), ("seed", -1), ("seed", 2.5),
+                ("model", "fast"), ("on_missing", "never"), ("caption_mode", "ALL")]
+
+
+def test_a_bad_setting_is_refused_before_anything_changes(head, api):
+    key = head.data.shape_keys
+    key.key_blocks["viseme.o"].value = 0.4
+    key.key_blocks["viseme.o"].keyframe_insert("value", frame=5)  # the user's own key on a driven key
+    api.generate(head, TEXT, caption_mode="WORD", caption_display="OBJECT")
+    scene = bpy.context.scene
+    before = scene_state(scene)
+    for name, value in BAD_SETTINGS:
+        with pytest.raises(ValueError, match=name):
+            # density "frames": fps=1e19 asked the core for 1e19 samples (it took Blender down)
+            api.generate(head, "Mama are mere.", density="frames", **{name: value})
+        assert scene_state(scene) == before, (name, value)
+    with pytest.raises(ValueError, match="past Blender's last frame"):
+        api.generate(head, TEXT, frame_start=1048570)
+    assert scene_state(scene) == before
+    # The panel's settings too, before Align would add a voice and markers: the scene's fps.
+    scene.rovis.audio_source, scene.rovis.text = "VOICE", "Mama are mere."
+    scene.render.fps_base = 1e-4  # 240,000 fps
+    before = scene_state(scene)
+    bpy.context.view_layer.objects.active = head
+    with pytest.raises(RuntimeError, match="fps must be a number from 1 to 1,000"):
+        bpy.ops.rovis.generate()
+    assert scene_state(scene) == before
+    scene.render.fps_base, scene.rovis.audio_source = 1.0, "NONE"
+
+
+def test_a_linked_character_is_refused_not_reported_done(api, tmp_path):
+    bpy.ops.wm.read_homefile(use_empty=True)
+    head = api.add_head(name="Ana", level=0)
+    api.generate(head, "mama")
+    library = str(tmp_path / "library.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=library)
+    bpy.ops.wm.read_homefile(use_empty=True)
+    with bpy.data.libraries.load(library, link=True) as (source, linked):
+        linked.objects = list(source.objects)
+    for obj in linked.objects:
+        bpy.context.scene.collection.objects.link(obj)
+    head = bpy.data.objects["Ana"]
+    assert head.library is not None and _animation().rovis_actions(head)
+    scene = bpy.context.scene
+    before = scene_state(scene)
+    for call in (lambda: api.generate(head, "Bună ziua!"), lambda: api.clear(head),
+                 lambda: api.bake_circular(head, str(tmp_path / "ana.pc2"), 1, 5)):
+        with pytest.raises(ValueError, match=r"linked from .*library\.blend"):
+            call()
+        assert scene_state(scene) == before
+    assert "RoVis Circular" not in head.modifiers and not (tmp_path / "ana.pc2").exists()
+    bpy.context.view_layer.objects.active = head
+    for operator in (bpy.ops.rovis.generate, bpy.ops.rovis.clear, bpy.ops.rovis.bake_circular):
+        with pytest.raises(RuntimeError, match="linked"):
+            operator()
+    assert scene_state(scene) == before
+
+
+def test_a_users_track_and_action_named_like_rovis_survive(head, api):
+    key = head.data.shape_keys
+    head.shape_key_add(name="user.smirk", from_mix=False)
+    data = key.animation_data_create()
+    key.key_blocks["user.smirk"].value = 0.7
+    key.key_blocks["user.smirk"].keyframe_insert("value", frame=3)
+    mine = data.action
+    mine.name = f"RoVis: {head.name}"  # a name like RoVis's, but no mark
+    data.action = None
+    track = data.nla_tracks.new()
+    track.name = "RoVis"
+    strip = track.strips.new(mine.name, 3, mine)
+    if hasattr(strip, "action_slot") and strip.action_slot is None:  # 5.x
+        strip.action_slot = mine.slots[0]
+    key.key_blocks["user.smirk"].value = 0.2
+    key.key_blocks["user.smirk"].keyframe_insert("value", frame=20)
+    active = data.action
+    active.name = f"RoVis: {key.name}"  # exactly the name RoVis gives its own action
+    kept = {a.name: {n: [tuple(p.co) for p in fc.keyframe_points] for n, fc in _animation().curves(a).items()}
+            for a in (mine, active)}
+    for _ in range(2):
+        api.generate(head, TEXT)
+    assert track.name == "RoVis" and track in list(data.nla_tracks) and track.strips[0].action == mine
+    assert data.action == active and not mine.get("rovis") and not active.get("rovis")
+    assert all(a.get("rovis") for a in _animation().rovis_actions(head)) and mine not in _animation().rovis_actions(head)
+    api.clear(head)
+    assert [t.name for t in data.nla_tracks] == ["RoVis"] and data.nla_tracks[0].strips[0].action == mine
+    assert data.action == active
+    assert {a.name: {n: [tuple(p.co) for p in fc.keyframe_points] for n, fc in _animation().curves(a).items()}
+            for a in (mine, active)} == kept
+
+
+def test_a_preview_left_slowed_never_times_the_next_generate(addon, head, api, core):
+    preview = importlib.import_module(addon.__name__ + ".adapters.preview")
+    scene = bpy.context.scene
+    assert bpy.ops.rovis.preview(speed=0.25) == {"FINISHED"}
+    if not hasattr(bpy.app.handlers, "animation_playback_post"):  # Blender 3.4: a timer watches playback
+        assert bpy.app.timers.is_registered(preview.poll)
+    assert preview.playing() and preview.poll() == preview.POLL_SECONDS, "playing: slowed it stays"
+    text = "Mama are mere."
+    frames = int(np.floor(core.animate(text).duration * 24 + 1e-9)) + 1
+    assert api.generate(head, text, density="frames")["frame_end"] == frames, "keyed at the scene's 24 fps, not the preview's 6"
+    assert scene.render.fps_base == pytest.approx(4.0), "a Generate during a preview leaves it playing slowed"
+    bpy.ops.screen.animation_cancel(restore_frame=False)  # the user stops playback
+    assert preview.poll() is None, "the timer restores and stops"
+    assert scene.render.fps_base == pytest.approx(1.0) and "rovis_fps_base" not in scene
+    assert bpy.ops.rovis.preview(speed=0.25) == {"FINISHED"}
+    bpy.ops.screen.animation_cancel(restore_frame=False)  # stopped, and the timer has not run yet
+    assert api.generate(head, text, density="frames")["frame_end"] == frames
+    assert scene.render.fps_base == pytest.approx(1.0), "Generate put the scene's speed back"
+    preview.unregister()
+
+
+def test_hidden_words_never_show_in_markers_reports_or_captions(addon, head, api, capfd):
+    caption = importlib.import_module(addon.__name__ + ".adapters.caption")
+    scene = bpy.context.scene
+    settings = scene.rovis
+    api.generate(head, "Bună ziua!", caption_mode="WORD", caption_display="OBJECT")  # a caption from before
+    settings.hide_text, settings.secret = True, "Mămăligă caldă 😀"
+    settings.audio_source = "VOICE"
+    bpy.context.view_layer.objects.active = head
+    capfd.readouterr()
+    assert bpy.ops.rovis.generate() == {"FINISHED"}  # aligns first: the words become markers
+    assert sorted(m.name for m in scene.timeline_markers) == ["#1", "#2"]
+    for frame in range(1, 40):
+        scene.frame_set(frame)
+        assert caption.caption_now(scene)[0] == "" and bpy.data.objects["RoVis Caption"].data.body == ""
+    assert bpy.ops.rovis.describe_text(text=settings.secret) == {"FINISHED"}
+    settings.secret = "mămăligă <vesle>"
+    with pytest.raises(RuntimeError) as error:
+        bpy.ops.rovis.describe_text(text=settings.secret)
+    assert "1:10" in str(error.value)
+    out = capfd.readouterr()
+    shown = str(error.value) + out.out + out.err + settings.audio_markers
+    assert "😀" in "Mămăligă caldă 😀" and "warning" in shown.lower(), "the reports were seen (the skipped symbol)"
+    assert not {"mămăligă", "caldă", "vesle"} & set(shown.casefold().replace("'", " ").split()), shown
+    assert "ămăl" not in shown.casefold()
+    settings.hide_text, settings.audio_source = False, "NONE"
+
+
+def test_a_broken_stored_caption_never_raises_on_a_frame_change(addon, head):
+    caption = importlib.import_module(addon.__name__ + ".adapters.caption")
+    scene = bpy.context.scene
+    for bad in (7, "not json", "[1, 2]", '{"start": 1, "fps": 0, "entries": []}', '{"fps": 24}',
+                '{"start": 1, "fps": 24, "entries": [["a"]]}', {"start": 1}, [1.0, 2.0]):
+        scene["rovis_caption"] = bad
+        caption.on_frame_change(scene)  # a handler's exception is only printed: call it directly
+        assert caption.caption_now(scene) == ("", None), bad
+        scene.frame_set(scene.frame_current + 1)
+    del scene["rovis_caption"]

@@ -2,6 +2,9 @@
 // user sees for bad input.
 #include <gtest/gtest.h>
 
+#include <string>
+#include <vector>
+
 #include "rovis/core/error.hpp"
 #include "rovis/text/markup.hpp"
 
@@ -87,10 +90,11 @@ TEST(Markup, PauseTagAndPunctuationPauses) {
 }
 
 // A tag's number is read whole and finite: "nan" passed the range check (NaN compares false) and
-// dropped every later word, with null times in the JSON.
-TEST(Markup, ATagsNumberMustBeFinite) {
-  for (const char* text : {"<pauză nan> Bună", "<pauză inf> Bună", "<pauză -0.5> Bună", "<vesel nan>Bună</vesel>", "<vesel inf>Bună</vesel>",
-                           "<pauză 0.5x> Bună"}) {
+// dropped every later word, with null times in the JSON. And a "word" of over 200 letters is not
+// one (limits.hpp): the stages after it were quadratic in its length.
+TEST(Markup, ATagsNumberMustBeFiniteAndAWordNotEndless) {
+  for (const std::string& text : std::vector<std::string>{"<pauză nan> Bună", "<pauză inf> Bună", "<pauză -0.5> Bună", "<vesel nan>Bună</vesel>", "<vesel inf>Bună</vesel>",
+                           "<pauză 0.5x> Bună", "Bună " + std::string(201, 'a')}) {
     try {
       parse(text);
       ADD_FAILURE() << "accepted " << text;

@@ -90,3 +90,25 @@ def test_the_guide_voice_never_reads_the_text_as_options(tmp_path):
         guide_audio.speak("Bună", str(out), voice="-f/etc/hostname")
     with wave.open(str(out)) as f:
         assert f.getnframes() > 0
+
+
+def test_the_addons_limits_are_the_cores():
+    """The add-on checks settings before it changes anything in Blender, with its own copy of the
+    core's ranges: they must not drift apart."""
+    import rovis
+    sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "blender_addon"))
+    from rovis_blender.logic import limits
+
+    assert limits.FPS == rovis.limits["fps"]
+    assert limits.TOLERANCE == rovis.limits["tolerance"]
+    assert limits.RATE == rovis.limits["rate"]
+    assert limits.SYLLABLES_PER_SECOND == rovis.limits["syllables_per_second"]
+
+
+def test_a_megabyte_word_is_refused_at_once_with_a_short_message():
+    """One 160k-letter word took 33 s to phonemize, a 5 MB one never finished, and the error
+    echoed the whole line."""
+    done = run("tracks", stdin="a" * 1_000_000 + "\n")
+    assert done.returncode == 1
+    assert "a word of 1000000 letters; at most 200" in done.stderr
+    assert len(done.stderr) < 400

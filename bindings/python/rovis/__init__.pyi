@@ -5,6 +5,8 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
+# The core's limits (rovis/core/limits.hpp): ranges as (lowest, highest), the rest as numbers.
+limits: dict[str, Any]
 
 class Error(RuntimeError): ...
 

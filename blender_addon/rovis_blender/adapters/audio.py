@@ -9,7 +9,8 @@ import bpy
 
 from .. import native
 from ..logic import audio as logic
-from . import stage
+from ..logic import limits
+from . import preview, stage
 
 VOICE_STRIP = "RoVis voice"
 
@@ -30,12 +31,18 @@ def sound_folder(name):
     return os.path.join(tempfile.gettempdir(), name)
 
 
+def scene_fps(scene):
+    """The scene's own fps (not a Preview's), checked: markers and labels are timed in it."""
+    return limits.number(preview.scene_fps(scene), "the scene's fps", *limits.FPS)
+
+
 def compute_timing(scene, text):
     """(rovis.Timing or None, the frame its time 0 falls on, a sound to add to the sequencer or
     None) for the scene's Audio settings. Raises the core's errors and ValueError; changes nothing."""
     core = native.require_core()
     settings = scene.rovis
-    fps = scene.render.fps / scene.render.fps_base
+    fps = scene_fps(scene)
+    limits.number(settings.frame_start, "frame_start", *limits.FRAME)
     source = settings.audio_source
     if source == "NONE":
         return None, settings.frame_start, None
@@ -74,7 +81,7 @@ def place_markers(scene, timing, frame_start, fps):
     old = set(logic.ours([(m.name, m.frame) for m in markers], logic.decode_made(settings.audio_markers)))
     for marker in [m for m in markers if (m.name, m.frame) in old]:
         markers.remove(marker)
-    made = logic.word_markers(timing.words, frame_start, fps)
+    made = logic.word_markers(timing.words, frame_start, fps, hidden=settings.hide_text)
     for name, frame in made:
         markers.new(name, frame=frame)
     settings.audio_markers = logic.encode_made(made)
@@ -85,7 +92,7 @@ def align(scene, text):
     """Align: works out the timing first; then stores it, adds the sound and the markers.
     Returns a summary."""
     settings = scene.rovis
-    fps = scene.render.fps / scene.render.fps_base
+    fps = scene_fps(scene)
     timing, frame_start, voice = compute_timing(scene, text)
     if timing is None:
         settings.timing_json = settings.timing_text = ""

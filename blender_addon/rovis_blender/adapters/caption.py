@@ -77,12 +77,14 @@ def set_caption(scene, entries, frame_start, fps, display="OVERLAY", anchor=None
 
 def caption_now(scene):
     """(the caption at the scene's frame, its display), or ('', None) without one."""
-    stored = scene.get(PROPERTY)
-    if not stored:
+    parsed = logic.parse_stored(scene.get(PROPERTY))
+    if parsed is None:  # none, or broken: ignored (the next Generate writes a good one)
         return "", None
-    data = json.loads(stored)
-    seconds = (scene.frame_current - data["start"]) / data["fps"]
-    return logic.caption_at([tuple(e) for e in data["entries"]], seconds), data.get("display", "OBJECT")
+    start, fps, display, entries = parsed
+    rovis = getattr(scene, "rovis", None)
+    if rovis is not None and rovis.hide_text:  # lip-reading practice: no caption gives a word away
+        return "", display
+    return logic.caption_at(entries, (scene.frame_current - start) / fps), display
 
 
 def update(scene, *_):

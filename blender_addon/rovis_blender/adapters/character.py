@@ -51,6 +51,27 @@ def keyed_meshes(objects):
             and len(o.data.shape_keys.key_blocks) > 1]
 
 
+def _linked(obj):
+    """The first of `obj`, its data and its shape keys that comes from a library, or None. A
+    library override is local (library is None) and may be changed; a linked ID may not: Python
+    can still write to it, but the change is lost on saving and the report would lie."""
+    ids = [obj, obj.data]
+    if obj.type == "MESH":
+        ids.append(obj.data.shape_keys)
+    return next((i for i in ids if i is not None and i.library is not None), None)
+
+
+def require_editable(objects, doing):
+    """A ValueError naming the first of `objects` (with its data and shape keys) linked from a
+    library, before `doing` (e.g. "animate") changes anything."""
+    for obj in objects:
+        linked = _linked(obj)
+        if linked is not None:
+            what = "it" if linked == obj else f"its {'shape keys' if isinstance(linked, bpy.types.Key) else 'data'} '{linked.name}'"
+            raise ValueError(f"cannot {doing} '{obj.name}': {what} is linked from {linked.library.filepath} and cannot be "
+                             f"changed here; make a library override (Object > Library Override) or open that file")
+
+
 def key_coordinates(block):
     """A shape key's positions as an (n, 3) float32 array."""
     co = np.empty(len(block.data) * 3, dtype=np.float32)

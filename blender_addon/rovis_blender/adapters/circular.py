@@ -4,13 +4,15 @@ and rendering; the keys and their animation stay as they are and editable: bake 
 editing them; Unbake removes the modifier). Or into a copy of the character with one shape key
 per frame, for glTF: every engine plays it, at the cost of a target per frame."""
 import os
+import tempfile
 
 import bpy
 import numpy as np
 
 from .. import native
+from ..logic import limits, point_cache
 from ..logic.keyplan import CurvePlan
-from . import animation
+from . import animation, character
 from .export import exported_objects, key_coordinates, masks_baked
 
 MODIFIER = "RoVis Circular"
@@ -37,35 +39,80 @@ def circular_keys(obj):
     return native.require_core().CircularKeys(basis, targets, sizes, corners), [b.name for b in blocks]
 
 
-def _frames(scene, frame_start, frame_end):
-    first = scene.frame_start if frame_start is None else int(frame_start)
-    last = scene.frame_end if frame_end is None else int(frame_end)
+def cache_path(obj):
+    """Where an object's circular bake goes by default: //rovis_cache/ beside a saved .blend
+    (relative, so that the cache travels with it), else the temporary folder; one file per
+    object, however alike two names are (logic/point_cache.py)."""
+    name = point_cache.cache_file_name(obj.name)
+    if bpy.data.filepath:
+        return f"//rovis_cache/{name}"
+    return os.path.join(tempfile.gettempdir(), "rovis_cache", name)
+
+
+def _frame_range(scene, frame_start, frame_end):
+    """(first, last) frames, checked within Blender's frames (before any array is made)."""
+    first = limits.number(scene.frame_start if frame_start is None else frame_start, "frame_start", *limits.FRAME)
+    last = limits.number(scene.frame_end if frame_end is None else frame_end, "frame_end", *limits.FRAME)
+    first, last = int(first), int(last)
     if last < first:
         raise ValueError(f"frame range {first}-{last} is empty")
+    return first, last
+
+
+def _frames(scene, frame_start, frame_end):
+    first, last = _frame_range(scene, frame_start, frame_end)
     return np.arange(first, last + 1, dtype=np.float64)
 
 
-def bake_point_cache(obj, path, frame_start=None, frame_end=None):
-    """Bakes `obj`'s shape-key animation with arcs into the PC2 file `path` and plays it through
-    a Mesh Cache modifier (replacing RoVis's earlier one). Returns a summary."""
+def _require_mesh(obj):
+    if obj.type != "MESH":
+        raise ValueError(f"'{obj.name}' is not a mesh: only a mesh's shape keys bake to a point cache")
+
+
+def bake_size(obj, frame_start=None, frame_end=None):
+    """The bytes a point-cache bake of `obj` would write (logic/point_cache.py)."""
+    _require_mesh(obj)
+    first, last = _frame_range(bpy.context.scene, frame_start, frame_end)
+    return point_cache.pc2_bytes(last - first + 1, len(obj.data.vertices))
+
+
+def bake_point_cache(obj, path=None, frame_start=None, frame_end=None, allow_large=False):
+    """Bakes `obj`'s shape-key animation with arcs into the PC2 file `path` (cache_path(obj) by
+    default) and plays it through a Mesh Cache modifier (replacing RoVis's earlier one); the
+    modifier keeps `path` as given, so a relative //path travels with the .blend. A bake over
+    1 GiB is refused unless `allow_large`; a linked object is refused. On any failure no new
+    modifier is left behind. Returns a summary."""
     scene = bpy.context.scene
-    frames = _frames(scene, frame_start, frame_end)
+    _require_mesh(obj)
+    character.require_editable([obj], "bake")
+    first, last = _frame_range(scene, frame_start, frame_end)
+    point_cache.check_size(last - first + 1, len(obj.data.vertices), allow_large)
+    frames = _frames(scene, first, last)
     keys, names = circular_keys(obj)
     weights = animation.key_weights(obj, names, frames)
-    path = os.path.abspath(bpy.path.abspath(path))
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    keys.write_pc2(path, weights, start_frame=float(frames[0]), sample_rate=1.0)
-    modifier = obj.modifiers.get(MODIFIER) or obj.modifiers.new(MODIFIER, "MESH_CACHE")
-    _move_first(obj, modifier)  # the cache holds every vertex: before anything (the cut-away) removes some
-    modifier.cache_format = "PC2"
-    modifier.filepath = path
-    modifier.deform_mode = "OVERWRITE"
-    modifier.time_mode = "FRAME"
-    modifier.play_mode = "SCENE"
-    modifier.frame_start = float(frames[0])  # the cache's first sample plays at the first frame
-    modifier.frame_scale = 1.0
-    return {"path": path, "frames": len(frames), "vertices": len(obj.data.vertices), "keys": len(names),
-            "bytes": os.path.getsize(path)}
+    path = cache_path(obj) if path is None else path
+    absolute = os.path.abspath(bpy.path.abspath(path))
+    os.makedirs(os.path.dirname(absolute), exist_ok=True)
+    keys.write_pc2(absolute, weights, start_frame=float(frames[0]), sample_rate=1.0)  # whole, or not at all
+    modifier = obj.modifiers.get(MODIFIER)
+    made = modifier is None
+    try:
+        if made:
+            modifier = obj.modifiers.new(MODIFIER, "MESH_CACHE")
+        _move_first(obj, modifier)  # the cache holds every vertex: before anything (the cut-away) removes some
+        modifier.cache_format = "PC2"
+        modifier.filepath = path
+        modifier.deform_mode = "OVERWRITE"
+        modifier.time_mode = "FRAME"
+        modifier.play_mode = "SCENE"
+        modifier.frame_start = float(frames[0])  # the cache's first sample plays at the first frame
+        modifier.frame_scale = 1.0
+    except Exception:
+        if made and modifier is not None:
+            obj.modifiers.remove(modifier)
+        raise
+    return {"path": absolute, "frames": len(frames), "vertices": len(obj.data.vertices), "keys": len(names),
+            "bytes": os.path.getsize(absolute)}
 
 
 def _move_first(obj, modifier):

@@ -13,7 +13,7 @@ import bpy
 import numpy as np
 
 from ..logic import gltf
-from . import animation, character
+from . import animation, character, preview
 from .character import key_coordinates
 from .vertex_groups import group_weights
 
@@ -223,7 +223,7 @@ def _with_weights(document, binary, meshes, name, frame_start, frame_end, clips)
             weights[node] = animation.key_weights(obj, targets[node], frames)
     if not weights:
         return document, binary
-    return gltf.with_weights_animation(document, binary, name, frames * scene.render.fps_base / scene.render.fps,
+    return gltf.with_weights_animation(document, binary, name, frames / preview.scene_fps(scene),
                                        weights, clips)
 
 

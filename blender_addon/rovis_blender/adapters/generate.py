@@ -4,8 +4,8 @@ driven (adapters/character.py)."""
 import bpy
 
 from .. import native
-from ..logic import caption, keyplan, mapping
-from . import animation, character
+from ..logic import caption, keyplan, limits, mapping
+from . import animation, character, preview
 from . import caption as caption_object
 
 
@@ -58,26 +58,47 @@ def choose_preset(obj, preset=None, channels=None, use_table=True, objects=None)
     return presets[found.preset], rig, found.reason
 
 
+def check_settings(*, rate=1.0, syllables_per_second=0.0, model="paper", emotion_intensity=1.0, blinks=True, seed=1,
+                   fps=None, frame_start=None, density="bezier", tolerance=0.01, on_missing="error",
+                   caption_mode="NONE", caption_display="OVERLAY", scene=None):
+    """Generate's settings checked (logic/limits.py), before anything changes: keyplan.Settings
+    with fps (the scene's own, even while a Preview plays slower) and frame_start filled in.
+    ValueError naming the argument and its range."""
+    scene = scene or bpy.context.scene
+    limits.check_speech(rate=rate, syllables_per_second=syllables_per_second, model=model,
+                        emotion_intensity=emotion_intensity, blinks=blinks, seed=seed, on_missing=on_missing)
+    settings = keyplan.Settings(fps=preview.scene_fps(scene) if fps is None else fps,
+                                frame_start=scene.frame_start if frame_start is None else frame_start,
+                                density=density, tolerance=tolerance)
+    settings.check()
+    limits.choice(caption_mode, "caption_mode", caption.MODES)
+    limits.choice(caption_display, "caption_display", [d[0] for d in caption_object.DISPLAYS])
+    return settings
+
+
 def generate(obj, text, *, rate=1.0, syllables_per_second=0.0, model="paper", emotion_intensity=1.0, blinks=True, seed=1,
              fps=None, frame_start=None, density="bezier", tolerance=0.01, preset=None, on_missing="error",
              caption_mode="NONE", caption_display="OVERLAY", timing=None):
     """Animates the character of `obj` saying `text`. Everything is worked out first; Blender
     data changes only when it all succeeded. Raises the core's InputError (with line:column) for
-    bad text, MappingError for a character that lacks keys, ValueError for bad settings. With
-    `timing` (a rovis.Timing for this text) the phonemes follow a sound's times. Returns a
-    summary: keys, curves, the meshes driven, the preset and why, what was skipped and lost, and
-    the keys of yours that override RoVis's."""
+    bad text, MappingError for a character that lacks keys, ValueError for bad settings (each
+    named with its range, logic/limits.py) or a linked character. With `timing` (a rovis.Timing
+    for this text) the phonemes follow a sound's times. Returns a summary: keys, curves, the
+    meshes driven, the preset and why, what was skipped and lost, and the keys of yours that
+    override RoVis's."""
     core = native.require_core()
     scene = bpy.context.scene
-    settings = keyplan.Settings(fps=fps or scene.render.fps / scene.render.fps_base,
-                                frame_start=scene.frame_start if frame_start is None else frame_start,
-                                density=density, tolerance=tolerance)
-    settings.check()
-    if caption_display not in {d[0] for d in caption_object.DISPLAYS}:
-        raise ValueError(f"caption_display must be OVERLAY or OBJECT, not {caption_display!r}")
+    settings = check_settings(rate=rate, syllables_per_second=syllables_per_second, model=model,
+                              emotion_intensity=emotion_intensity, blinks=blinks, seed=seed, fps=fps,
+                              frame_start=frame_start, density=density, tolerance=tolerance, on_missing=on_missing,
+                              caption_mode=caption_mode, caption_display=caption_display, scene=scene)
+    if not isinstance(text, str):
+        raise ValueError(f"text must be a string, not {type(text).__name__}")
     tracks = core.animate(text, rate=rate, syllables_per_second=syllables_per_second, model=model,
                           emotion_intensity=emotion_intensity, blinks=blinks, seed=seed, timing=timing)
+    limits.check_end_frame(settings.frame_start + keyplan.frame_count(tracks.duration, settings.fps) - 1)
     objects = character.character_objects(obj)  # gathered once: the scene is scanned for its armature's meshes
+    character.require_editable([obj, *(o for o in objects if o.type == "ARMATURE"), *character_meshes(obj, objects)], "animate")
     chosen, rig, reason = choose_preset(obj, preset, tracks.channels, objects=objects)
     mapped = mapping.resolve(chosen, tracks.channels, rig, on_missing, active=keyplan.active_channels(tracks))
     if not any(c.startswith("viseme.") for c in mapped.targets):
@@ -93,6 +114,8 @@ def generate(obj, text, *, rate=1.0, syllables_per_second=0.0, model="paper", em
         mine = {k: r for k, r in ranges.items() if k in driven}
         if mine:
             overrides[name] = mine
+    if not preview.playing():  # a Preview that ended unseen (Blender 3.4): the scene's own speed back
+        preview.restore(scene)
     window_manager = bpy.context.window_manager
     window_manager.progress_begin(0, len(mapped.meshes))
     try:
@@ -146,6 +169,7 @@ def clear(obj):
     """Removes RoVis's animation from `obj`'s character; the user's stays (and an action of
     theirs that RoVis moved into the NLA is active again)."""
     meshes = character.keyed_meshes(character.character_objects(obj))
+    character.require_editable(meshes, "clear")
     for o in meshes:
         animation.remove_curves(o)
     return [o.name for o in meshes]

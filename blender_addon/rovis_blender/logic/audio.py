@@ -1,5 +1,6 @@
 """Sound timing without Blender: which markers are RoVis's, markers to labels and words to
 markers. bpy-free, tested with plain pytest (tests/addon/test_logic.py)."""
+from .hidden import marker_name
 
 SOURCES = (
     ("NONE", "Text only", "The engine's own Romanian timing, at the speech rate"),
@@ -22,9 +23,10 @@ def marker_labels(markers, frame_start, fps):
     return [((frame - frame_start) / fps, -1.0, name) for frame, name in chosen]
 
 
-def word_markers(words, frame_start, fps):
-    """(name, frame) for each word's start: a marker per word, on the nearest frame."""
-    return [(w["text"], int(round(frame_start + w["start"] * fps))) for w in words]
+def word_markers(words, frame_start, fps, hidden=False):
+    """(name, frame) for each word's start: a marker per word, on the nearest frame; named by
+    its number (#1, #2...) when the text is `hidden`."""
+    return [(marker_name(i) if hidden else w["text"], int(round(frame_start + w["start"] * fps))) for i, w in enumerate(words)]
 
 
 def ours(markers, made):

@@ -1,5 +1,7 @@
 """Captions for lip-reading practice: the word or syllable being said at a time. bpy-free."""
 import bisect
+import json
+import math
 
 MODES = ("NONE", "WORD", "SYLLABLE")
 
@@ -24,3 +26,31 @@ def caption_at(entries, seconds):
     if i >= 0 and seconds <= entries[i][1]:
         return entries[i][2]
     return ""
+
+
+def parse_stored(stored):
+    """(start frame, fps, display, entries) from the scene's stored caption (a JSON string that
+    set_caption wrote), or None for anything else: a caption that a script, an old file or a
+    hand edit broke must not raise on every frame change."""
+    if not isinstance(stored, str) or not stored:
+        return None
+    try:
+        data = json.loads(stored)
+    except ValueError:
+        return None
+    if not isinstance(data, dict):
+        return None
+    start, fps, entries = data.get("start"), data.get("fps"), data.get("entries")
+    if not all(isinstance(n, (int, float)) and not isinstance(n, bool) and math.isfinite(n) for n in (start, fps)) or not fps > 0:
+        return None
+    if not isinstance(entries, list):
+        return None
+    good = []
+    for entry in entries:
+        if not (isinstance(entry, list) and len(entry) == 3 and isinstance(entry[2], str)
+                and all(isinstance(t, (int, float)) and not isinstance(t, bool) for t in entry[:2])):
+            return None
+        good.append(tuple(entry))
+    good.sort(key=lambda e: e[0])
+    display = data.get("display", "OBJECT")
+    return start, fps, display if display in ("OVERLAY", "OBJECT") else "OBJECT", good

@@ -5,6 +5,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import limits
+
 DENSITIES = ("bezier", "frames")
 
 
@@ -27,12 +29,11 @@ class Settings:
     tolerance: float = 0.01   # for "bezier": how far the keys may stray from the curve
 
     def check(self):
-        if not self.fps > 0:
-            raise ValueError(f"fps must be positive, not {self.fps}")
-        if self.density not in DENSITIES:
-            raise ValueError(f"key density must be one of {', '.join(DENSITIES)}, not {self.density!r}")
-        if not self.tolerance > 0:
-            raise ValueError(f"the key tolerance must be positive, not {self.tolerance}")
+        """ValueError naming the setting and its range (logic/limits.py) for any bad one."""
+        limits.number(self.fps, "fps", *limits.FPS)
+        limits.number(self.frame_start, "frame_start", *limits.FRAME)
+        limits.choice(self.density, "density", DENSITIES)
+        limits.number(self.tolerance, "tolerance", *limits.TOLERANCE)
 
 
 def frame_count(duration, fps):

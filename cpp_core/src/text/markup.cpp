@@ -9,6 +9,7 @@
 #include <optional>
 #include <unordered_map>
 
+#include "rovis/core/limits.hpp"
 #include "rovis/core/tsv.hpp"
 #include "split_words.hpp"
 
@@ -470,6 +471,11 @@ class ScriptParser {
     }
     token.letters_end = static_cast<std::uint32_t>(script_.letters.size());
     token.source = span(begin, at_);
+    // No Romanian word comes near this (limits.hpp); a run of letters this long is not a word,
+    // and the stages after would spend quadratic time on it.
+    if (token.letters_end - token.letters_begin > limits::kLongestWord)
+      fail(begin, "a word of " + std::to_string(token.letters_end - token.letters_begin) + " letters; at most " +
+                      std::to_string(limits::kLongestWord) + " are read as one word (put spaces between words)");
     script_.tokens.push_back(token);
   }
 

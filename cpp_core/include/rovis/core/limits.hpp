@@ -22,6 +22,7 @@ inline constexpr Range kWordsPerMinute{40.0, 600.0};    // espeak-ng's voice
 inline constexpr double kLongestAnimation = 24.0 * 3600.0;  // seconds: a day of speech
 inline constexpr Range kTime{0.0, kLongestAnimation};       // a label's or a cue's time, seconds
 inline constexpr std::size_t kMostFrames = 2'000'000;       // sampled at once: 23 hours at 24 fps
+inline constexpr std::size_t kLongestWord = 200;             // letters; Romanian's longest words have about 30
 }  // namespace limits
 
 // `value` if it is finite and within `range`; else throws rovis::Error naming `what`:
