@@ -1,7 +1,8 @@
 """One Blender process of `rovis batch` (cpp_core/cli/batch.cpp starts N of them).
 
 It reads clips from standard input, one JSON object per line ({"id", "text", "speaker",
-"glb", and "mp4" with --render}), animates each on the bundled head (or, with --rig, on the
+"glb", and "mp4" and "wav" with --render}: paths in the run's own folder; the batch renames them
+to their final names once the clip is done, and not if it was stopped), animates each on the bundled head (or, with --rig, on the
 opened .blend's character: the object named as the speaker, else the active one, else the first
 with a known set of shape keys), writes the .glb (the character's meshes are exported once; each
 clip adds only its weights) and renders the .mp4, and answers each clip
@@ -80,7 +81,7 @@ def main():
                 exporters[obj.name] = export.ClipExporter(obj)
             exporters[obj.name].write(clip["glb"], clip["id"], scene.frame_start, scene.frame_end)
             if "mp4" in clip:
-                sound = os.path.join(os.path.dirname(clip["mp4"]), ".rovis-batch", clip["id"] + ".wav")
+                sound = clip.get("wav") or os.path.splitext(clip["mp4"])[0] + ".wav"
                 stage.stage_clip(scene, obj, clip["text"], summary["duration"], clip["mp4"], sound)
                 stage.render_clip(scene)
             answer(id=clip["id"], status="done", keys=summary["keys"], seconds=time.perf_counter() - started)

@@ -3,9 +3,14 @@
 //
 // The core reads every line first, so a bad text fails at once with its position and never
 // reaches Blender. Blender runs as N worker processes (scripts/batch_worker.py) that take clips
-// one at a time over a pipe: a slow clip does not hold up the others. Every file is written
-// under a temporary name and renamed when complete, so a stopped batch resumes where it was:
-// a clip whose outputs exist and whose .json names the same text is skipped.
+// one at a time over a pipe: a slow clip does not hold up the others.
+//
+// Each run has its own folder, DIR/.rovis-batch/run-<UTC time>-<random>/, for the workers' logs
+// and every file of a clip while it is made. Only when Blender reports the clip done, and the
+// batch was not stopped, does the core rename the files to their final names and then write
+// the clip's manifest, DIR/.<id>.manifest.json: a hash of what made the clip and the files with
+// their sizes. A stopped batch resumes where it was: a clip is skipped only when its manifest
+// matches the line and every file it lists is there, whole.
 #include "batch.hpp"
 #include "files.hpp"
 #include "rovis/core/limits.hpp"
@@ -13,14 +18,18 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <spawn.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -54,7 +63,12 @@ struct Options {
   unsigned jobs = 0;
   double fps = 24.0;
   bool render = false;
+  std::string rig_stamp;  // the rig's path, size and time: a changed rig redoes the clips
 };
+
+// SIGINT/SIGTERM while workers run: the batch stops taking results, so nothing more is renamed.
+volatile std::sig_atomic_t stop_signal = 0;
+void note_stop(int signal) { stop_signal = signal; }
 
 enum class Status { kPending, kSkipped, kDone, kFailed };
 
@@ -97,6 +111,9 @@ Options parse_options(int argc, char** argv) {
   if (o.script.empty() || o.out.empty()) throw std::invalid_argument("usage: rovis batch DIALOGUE.tsv --out DIR [--rig FILE.blend] [--jobs N] [--render]");
   if (!o.rig.empty() && !fs::is_regular_file(o.rig)) throw std::invalid_argument("no rig file " + o.rig.string());
   if (o.jobs == 0) o.jobs = std::max(1u, std::thread::hardware_concurrency());
+  if (!o.rig.empty())
+    o.rig_stamp = fs::absolute(o.rig).string() + " " + std::to_string(fs::file_size(o.rig)) + " " +
+                  std::to_string(fs::last_write_time(o.rig).time_since_epoch().count());
   return o;
 }
 
@@ -139,25 +156,85 @@ std::vector<Clip> read_dialogue(const fs::path& path) {
 }
 
 fs::path output(const Options& o, const Clip& c, std::string_view ext) { return o.out / (c.id + std::string(ext)); }
+fs::path partial(const fs::path& run, const Clip& c, std::string_view ext) { return run / (c.id + std::string(ext)); }
+fs::path manifest_path(const Options& o, const Clip& c) { return o.out / ("." + c.id + ".manifest.json"); }  // ids never start with '.'
 
-// Done before: every output is there and the .json says it was made from this same line.
-bool done_before(const Options& o, const Clip& c) {
-  if (!fs::exists(output(o, c, ".glb")) || (o.render && !fs::exists(output(o, c, ".mp4")))) return false;
-  std::ifstream in(output(o, c, ".json"));
-  const Json j = Json::parse(in, nullptr, false);
-  if (j.is_discarded() || !j.contains("clip")) return false;
-  const Json& clip = j["clip"];
-  return clip.value("text", "") == c.text && clip.value("speaker", "") == c.speaker && j.value("fps", 0.0) == o.fps;
+std::vector<std::string_view> clip_files(const Options& o) {
+  if (o.render) return {".json", ".glb", ".mp4"};
+  return {".json", ".glb"};
 }
 
-// The core's part: the tracks as JSON (docs/tracks.md), with the clip's line added.
-void write_tracks(const Options& o, Clip& c) {
+// What made the clip: a change to any of it (or a new rig file) makes the clip's files stale.
+std::string clip_key(const Options& o, const Clip& c) {
+  const Json made = {{"text", c.text}, {"speaker", c.speaker}, {"rig", o.rig_stamp}, {"fps", o.fps}, {"render", o.render}};
+  std::uint64_t hash = 14695981039346656037ull;  // FNV-1a: telling changes apart, not a defence
+  for (const char ch : made.dump()) hash = (hash ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
+  return hex;
+}
+
+// Done before: the manifest (written last) was made from this same line, and every file it
+// lists is there with the size it had, so a file replaced or cut short since is made again.
+bool done_before(const Options& o, const Clip& c) {
+  std::ifstream in(manifest_path(o, c));
+  const Json m = Json::parse(in, nullptr, false);
+  if (m.is_discarded() || !m.is_object() || m.value("key", "") != clip_key(o, c) || !m.contains("files") ||
+      !m["files"].is_array() || m["files"].size() != clip_files(o).size())
+    return false;
+  for (const Json& file : m["files"]) {
+    if (!file.is_object()) return false;
+    const fs::path path = o.out / file.value("name", "");
+    std::error_code error;
+    if (!fs::is_regular_file(fs::symlink_status(path, error)) ||
+        fs::file_size(path, error) != file.value("size", std::uintmax_t{0}) || error)
+      return false;
+  }
+  return true;
+}
+
+// The core's part: the tracks as JSON (docs/tracks.md), with the clip's line added, into the run's folder.
+void write_tracks(const Options& o, const fs::path& run, Clip& c) {
   const Utterance u = phonemize(c.text);
   const Tracks t = animate(u, AnimationSettings{});
   Json j = Json::parse(animation_to_json(t, u, t.sample(o.fps)));
   j["clip"] = {{"id", c.id}, {"text", c.text}, {"speaker", c.speaker}, {"line", c.line}};
-  write_atomically(output(o, c, ".json"), j.dump() + "\n");
+  write_atomically(partial(run, c, ".json"), j.dump() + "\n");
   c.speech = t.duration.count();
+}
+
+// Blender has reported the clip done: its files go to their final names, the manifest first
+// removed and last written, so a stop in between leaves a clip that the next run makes again.
+void finish_clip(const Options& o, const fs::path& run, const Clip& c) {
+  for (const std::string_view ext : clip_files(o))
+    if (!fs::is_regular_file(partial(run, c, ext))) throw std::runtime_error("Blender wrote no " + std::string(ext) + " for it");
+  fs::remove(manifest_path(o, c));
+  Json files = Json::array();
+  for (const std::string_view ext : clip_files(o)) {
+    const auto size = fs::file_size(partial(run, c, ext));
+    fs::rename(partial(run, c, ext), output(o, c, ext));
+    files.push_back({{"name", c.id + std::string(ext)}, {"size", size}});
+  }
+  const Json manifest = {{"format", "rovis.batch-clip"}, {"version", 1}, {"key", clip_key(o, c)}, {"files", files}};
+  write_atomically(manifest_path(o, c), manifest.dump() + "\n");
+}
+
+// DIR/.rovis-batch must be ours: a link there (or someone else's folder) would take the logs
+// and the clips' files anywhere. In it, a fresh folder per run, so no run overwrites another's.
+fs::path make_run_folder(const Options& o) {
+  const fs::path base = o.out / ".rovis-batch";
+  if (::mkdir(base.c_str(), 0700) != 0 && errno != EEXIST) throw std::runtime_error("cannot make " + base.string());
+  struct stat info {};
+  if (::lstat(base.c_str(), &info) != 0 || !S_ISDIR(info.st_mode) || info.st_uid != ::geteuid())
+    throw std::runtime_error(base.string() + " is a link, not a folder, or not yours: remove it and run again");
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  ::gmtime_r(&now, &utc);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", &utc);
+  std::string name = (base / ("run-" + std::string(stamp) + "-XXXXXX")).string();
+  if (::mkdtemp(name.data()) == nullptr) throw std::runtime_error("cannot make a folder in " + base.string());
+  return name;
 }
 
 struct Worker {
@@ -166,14 +243,19 @@ struct Worker {
   std::string pending;     // bytes read but not yet a whole line
   long clip = -1;          // the clip it is working on
   std::FILE* log = nullptr;
+  fs::path log_path;
 };
 
-Worker spawn_worker(const Options& o, unsigned index, const fs::path& log_dir) {
-  int in[2], out[2];
-  if (pipe2(in, O_CLOEXEC) != 0 || pipe2(out, O_CLOEXEC) != 0) throw std::runtime_error("cannot make a pipe");
-  const fs::path log_path = log_dir / ("worker-" + std::to_string(index) + ".log");
-  const int log_fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+Worker spawn_worker(const Options& o, unsigned index, const fs::path& run) {
+  const fs::path log_path = run / ("worker-" + std::to_string(index) + ".log");
+  // A new name in the run's own folder: never a file (or link) that was there before.
+  const int log_fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (log_fd < 0) throw std::runtime_error("cannot write " + log_path.string());
+  int in[2], out[2];
+  if (pipe2(in, O_CLOEXEC) != 0 || pipe2(out, O_CLOEXEC) != 0) {
+    ::close(log_fd);
+    throw std::runtime_error("cannot make a pipe");
+  }
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, in[0], 0);
@@ -207,6 +289,7 @@ Worker spawn_worker(const Options& o, unsigned index, const fs::path& log_dir) {
   w.to = in[1];
   w.from = out[0];
   w.log = ::fdopen(log_fd, "a");
+  w.log_path = log_path;
   return w;
 }
 
@@ -230,10 +313,13 @@ struct Progress {
   }
 };
 
-void send(Worker& w, const Options& o, std::vector<Clip>& clips, std::size_t index, Progress& progress) {
+void send(Worker& w, const Options& o, const fs::path& run, std::vector<Clip>& clips, std::size_t index, Progress& progress) {
   const Clip& c = clips[index];
-  Json job = {{"id", c.id}, {"text", c.text}, {"speaker", c.speaker}, {"glb", output(o, c, ".glb").string()}};
-  if (o.render) job["mp4"] = output(o, c, ".mp4").string();
+  Json job = {{"id", c.id}, {"text", c.text}, {"speaker", c.speaker}, {"glb", partial(run, c, ".glb").string()}};
+  if (o.render) {
+    job["mp4"] = partial(run, c, ".mp4").string();
+    job["wav"] = partial(run, c, ".wav").string();
+  }
   const std::string line = job.dump() + "\n";
   w.clip = static_cast<long>(index);
   if (::write(w.to, line.data(), line.size()) != static_cast<ssize_t>(line.size())) {
@@ -257,7 +343,7 @@ void finish_worker(Worker& w) {
 
 // A worker's line: "ready", or a clip's result as JSON. Others (Blender's own) go to its log.
 void take_line(Worker& w, std::string_view line, std::vector<Clip>& clips, Progress& progress, const Options& o,
-               std::deque<std::size_t>& queue) {
+               const fs::path& run, std::deque<std::size_t>& queue) {
   if (!line.starts_with(kProtocol)) {
     std::fprintf(w.log, "%.*s\n", static_cast<int>(line.size()), line.data());
     return;
@@ -269,6 +355,19 @@ void take_line(Worker& w, std::string_view line, std::vector<Clip>& clips, Progr
       Clip& c = clips[static_cast<std::size_t>(w.clip)];
       c.status = result.value("status", "") == "done" ? Status::kDone : Status::kFailed;
       c.error = result.value("error", "");
+      // Stopped: Blender ends a render it was stopped in as if complete, so "done" is not believed.
+      if (stop_signal != 0) {
+        c.status = Status::kFailed;
+        c.error = "the batch was stopped";
+      }
+      if (c.status == Status::kDone) {
+        try {
+          finish_clip(o, run, c);
+        } catch (const std::exception& e) {
+          c.status = Status::kFailed;
+          c.error = e.what();
+        }
+      }
       c.keys = result.value("keys", -1L);
       c.seconds = result.value("seconds", 0.0);
       progress.report(c);
@@ -280,22 +379,20 @@ void take_line(Worker& w, std::string_view line, std::vector<Clip>& clips, Progr
     w.to = -1;
     return;
   }
-  send(w, o, clips, queue.front(), progress);
+  send(w, o, run, clips, queue.front(), progress);
   queue.pop_front();
 }
 
-void run_workers(const Options& o, std::vector<Clip>& clips, std::deque<std::size_t> queue, Progress& progress) {
-  const fs::path log_dir = o.out / ".rovis-batch";
-  fs::create_directories(log_dir);
+void run_workers(const Options& o, const fs::path& run, std::vector<Clip>& clips, std::deque<std::size_t> queue, Progress& progress) {
   std::vector<Worker> workers;
   const auto count = std::min<std::size_t>(o.jobs, queue.size());
-  for (unsigned i = 0; i < count; ++i) workers.push_back(spawn_worker(o, i, log_dir));
-  while (true) {
+  for (unsigned i = 0; i < count; ++i) workers.push_back(spawn_worker(o, i, run));
+  while (stop_signal == 0) {
     std::vector<pollfd> fds;
     for (const Worker& w : workers)
       if (w.from >= 0) fds.push_back({w.from, POLLIN, 0});
     if (fds.empty()) break;
-    if (::poll(fds.data(), fds.size(), -1) < 0) continue;  // EINTR
+    if (::poll(fds.data(), fds.size(), -1) < 0) continue;  // EINTR: a signal, checked above
     for (Worker& w : workers) {
       if (w.from < 0) continue;
       const auto it = std::find_if(fds.begin(), fds.end(), [&](const pollfd& p) { return p.fd == w.from; });
@@ -307,15 +404,16 @@ void run_workers(const Options& o, std::vector<Clip>& clips, std::deque<std::siz
         for (std::size_t end; (end = w.pending.find('\n')) != std::string::npos;) {
           const std::string line = w.pending.substr(0, end);
           w.pending.erase(0, end + 1);
-          take_line(w, line, clips, progress, o, queue);
+          take_line(w, line, clips, progress, o, run, queue);
         }
         continue;
       }
+      if (n < 0 && errno == EINTR) continue;  // a signal, not the worker's end
       // The worker has ended. A clip it held fails; what is left goes to the others.
       if (w.clip >= 0) {
         Clip& c = clips[static_cast<std::size_t>(w.clip)];
         c.status = Status::kFailed;
-        c.error = "Blender stopped on this clip; see " + (log_dir / "worker-*.log").string();
+        c.error = "Blender stopped on this clip; see " + w.log_path.string();
         progress.report(c);
       }
       finish_worker(w);
@@ -323,11 +421,29 @@ void run_workers(const Options& o, std::vector<Clip>& clips, std::deque<std::siz
     const bool any_alive = std::any_of(workers.begin(), workers.end(), [](const Worker& w) { return w.from >= 0; });
     if (!any_alive) break;
   }
-  for (Worker& w : workers) finish_worker(w);
-  for (std::size_t index : queue) {  // left over only if every worker stopped
+  for (Worker& w : workers) {
+    if (stop_signal != 0 && w.pid > 0) {  // a SIGTERM sent to the batch alone must stop its Blenders too
+      ::kill(w.pid, SIGTERM);
+      if (w.clip >= 0) {
+        clips[static_cast<std::size_t>(w.clip)].status = Status::kFailed;
+        clips[static_cast<std::size_t>(w.clip)].error = "the batch was stopped";
+      }
+    }
+    finish_worker(w);
+  }
+  for (std::size_t index : queue) {  // left over if every worker stopped, or the batch was
     clips[index].status = Status::kFailed;
-    clips[index].error = "no Blender worker was left to take this clip";
-    progress.report(clips[index]);
+    clips[index].error = stop_signal != 0 ? "the batch was stopped" : "no Blender worker was left to take this clip";
+    if (stop_signal == 0) progress.report(clips[index]);
+  }
+}
+
+// The run's folder keeps only its logs: what is left besides them is a clip's unfinished files.
+void remove_unfinished(const fs::path& run) {
+  std::error_code error;
+  for (const fs::directory_entry& entry : fs::directory_iterator(run, error)) {
+    const std::string name = entry.path().filename().string();
+    if (!(name.starts_with("worker-") && name.ends_with(".log"))) fs::remove(entry.path(), error);
   }
 }
 
@@ -359,16 +475,16 @@ int batch_command(int argc, char** argv) {
   std::signal(SIGPIPE, SIG_IGN);  // a worker that dies must not take the batch with it
   std::vector<Clip> clips = read_dialogue(o.script);
   fs::create_directories(o.out);
+  for (Clip& c : clips)
+    if (c.status != Status::kFailed && done_before(o, c)) c.status = Status::kSkipped;
+  const bool work = std::any_of(clips.begin(), clips.end(), [](const Clip& c) { return c.status == Status::kPending; });
+  const fs::path run = work ? make_run_folder(o) : fs::path();
   std::deque<std::size_t> queue;
   for (std::size_t i = 0; i < clips.size(); ++i) {
     Clip& c = clips[i];
-    if (c.status == Status::kFailed) continue;
-    if (done_before(o, c)) {
-      c.status = Status::kSkipped;
-      continue;
-    }
+    if (c.status != Status::kPending) continue;
     try {
-      write_tracks(o, c);
+      write_tracks(o, run, c);
       queue.push_back(i);
     } catch (const Error& e) {  // the text's own error, with line:column inside the text
       c.status = Status::kFailed;
@@ -381,8 +497,22 @@ int batch_command(int argc, char** argv) {
     if (c.status == Status::kFailed)
       std::fprintf(stderr, "rovis batch: %s:%zu: %s: %s\n", printable_text(o.script.string()).c_str(), c.line, printable_text(c.id).c_str(),
                    printable_text(c.error).c_str());
-  if (!queue.empty()) run_workers(o, clips, std::move(queue), progress);
+  if (!queue.empty()) {
+    struct sigaction stop {};
+    stop.sa_handler = note_stop;  // no SA_RESTART: poll() returns at once
+    ::sigaction(SIGINT, &stop, nullptr);
+    ::sigaction(SIGTERM, &stop, nullptr);
+    try {
+      run_workers(o, run, clips, std::move(queue), progress);
+    } catch (...) {  // Blender missing: the tracks written for it go too
+      remove_unfinished(run);
+      throw;
+    }
+  }
+  if (!run.empty()) remove_unfinished(run);
+  if (stop_signal != 0) std::fprintf(stderr, "\nrovis batch: stopped; run it again to go on\n");
   print_summary(clips, seconds_since(start));
+  if (stop_signal != 0) return 128 + stop_signal;
   return std::any_of(clips.begin(), clips.end(), [](const Clip& c) { return c.status == Status::kFailed; }) ? 1 : 0;
 }
 

@@ -102,3 +102,145 @@ def test_bad_options_are_usage_errors(dialogue, tmp_path):
     assert missing.returncode == 2 and "--out" in missing.stderr
     no_blender = batch(dialogue, tmp_path / "o", "--blender", "/nonexistent/blender")
     assert no_blender.returncode == 1 and "cannot start /nonexistent/blender" in no_blender.stderr
+    assert not list((tmp_path / "o").rglob("*.json")), "the tracks made for Blender are not left behind"
+
+
+# A stand-in for Blender that speaks scripts/batch_worker.py's protocol, for what real Blender
+# cannot be made to do on cue: stop halfway through a clip, die while starting, crash on a clip.
+FAKE_BLENDER = '''#!{python}
+import json, os, signal, sys, time
+mode = os.environ.get("FAKE_MODE", "ok")
+sys.stderr.write("fake blender " + os.environ.get("FAKE_TOKEN", "") + "\\n")
+sys.stderr.flush()
+if mode == "die":  # before taking any clip, as if Blender failed to start
+    sys.exit(3)
+def answer(text):
+    sys.stdout.write("rovis-batch: " + text + "\\n")
+    sys.stdout.flush()
+answer("ready")
+for line in sys.stdin:
+    clip = json.loads(line)
+    outputs = [clip["glb"]] + ([clip["mp4"]] if "mp4" in clip else [])
+    if mode == "crash":
+        sys.exit(1)
+    if mode == "hang":  # a render cut short: part of each file; stopped, it says "done" as Blender does
+        for path in outputs:
+            with open(path, "w") as part:
+                part.write("part")
+        signal.signal(signal.SIGINT, lambda *_: (answer(json.dumps({{"id": clip["id"], "status": "done"}})), os._exit(0)))
+        open(os.environ["FAKE_MARK"], "w").close()
+        time.sleep(60)
+    for path in outputs:
+        with open(path, "w") as whole:
+            whole.write(clip["text"])
+    answer(json.dumps({{"id": clip["id"], "status": "done", "keys": 1, "seconds": 0.01}}))
+'''
+
+
+@pytest.fixture
+def fake_blender(tmp_path):
+    path = tmp_path / "fake-blender"
+    path.write_text(FAKE_BLENDER.format(python=sys.executable), encoding="utf-8")
+    path.chmod(0o755)
+    return path
+
+
+def fake_batch(tsv, out, blender, mode="ok", *options, token=""):
+    env = dict(os.environ, FAKE_MODE=mode, FAKE_TOKEN=token)
+    return subprocess.run([CLI, "batch", str(tsv), "--out", str(out), "--blender", str(blender), "--jobs", "1", *options],
+                          capture_output=True, text=True, timeout=120, env=env)
+
+
+def statuses(run):
+    return {line.split()[0]: line.split()[1] for line in run.stdout.splitlines()[1:-1]}
+
+
+def visible(out):
+    return sorted(p.name for p in out.iterdir() if not p.name.startswith("."))
+
+
+@pytest.mark.parametrize("stop", ["ctrl-c", "sigterm"])
+def test_a_stopped_render_leaves_no_clip_under_its_name(tmp_path, fake_blender, stop):
+    import signal
+    import time
+
+    tsv = tmp_path / "d.tsv"
+    tsv.write_text("x\tBună ziua!\n", encoding="utf-8")
+    out, mark = tmp_path / "out", tmp_path / "mark"
+    env = dict(os.environ, FAKE_MODE="hang", FAKE_MARK=str(mark))
+    batch_run = subprocess.Popen([CLI, "batch", str(tsv), "--out", str(out), "--blender", str(fake_blender), "--render"],
+                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, start_new_session=True)
+    try:
+        for _ in range(600):
+            if mark.exists():
+                break
+            time.sleep(0.05)
+        assert mark.exists(), "the fake Blender never started the clip"
+        if stop == "ctrl-c":  # the terminal signals the whole group: the batch and its Blenders
+            os.killpg(batch_run.pid, signal.SIGINT)
+        else:                 # kill PID: the batch alone, which must stop its Blenders itself
+            batch_run.send_signal(signal.SIGTERM)
+        stdout, stderr = batch_run.communicate(timeout=60)
+    finally:
+        if batch_run.poll() is None:
+            os.killpg(batch_run.pid, signal.SIGKILL)
+    assert visible(out) == [], "a stopped clip's files must not be under their final names"
+    assert batch_run.returncode == (130 if stop == "ctrl-c" else 143), stdout + stderr
+    assert not (out / ".x.manifest.json").exists()
+    again = fake_batch(tsv, out, fake_blender, "ok", "--render")
+    assert again.returncode == 0 and statuses(again) == {"x": "done"}, again.stdout + again.stderr
+    assert visible(out) == ["x.glb", "x.json", "x.mp4"]
+
+
+def test_a_changed_or_damaged_clip_is_made_again_and_only_it(tmp_path, fake_blender):
+    tsv, out = tmp_path / "d.tsv", tmp_path / "out"
+    tsv.write_text("a\tUnu.\nb\tDoi.\n", encoding="utf-8")
+    assert statuses(fake_batch(tsv, out, fake_blender)) == {"a": "done", "b": "done"}
+    # The text changes and the batch is stopped while Blender starts: the old .glb is stale.
+    tsv.write_text("a\tTrei.\nb\tDoi.\n", encoding="utf-8")
+    assert fake_batch(tsv, out, fake_blender, "die").returncode == 1
+    again = fake_batch(tsv, out, fake_blender)
+    assert statuses(again) == {"a": "done", "b": "skipped"}, again.stdout + again.stderr
+    assert (out / "a.glb").read_text() == "Trei."
+    assert json.loads((out / "a.json").read_text(encoding="utf-8"))["clip"]["text"] == "Trei."
+    (out / "b.glb").write_text("cut")  # a file cut short or replaced since: b is made again
+    assert statuses(fake_batch(tsv, out, fake_blender)) == {"a": "skipped", "b": "done"}
+    (out / "a.json").unlink()
+    assert statuses(fake_batch(tsv, out, fake_blender)) == {"a": "done", "b": "skipped"}
+    assert statuses(fake_batch(tsv, out, fake_blender, "ok", "--fps", "30")) == {"a": "done", "b": "done"}
+
+
+def test_each_run_keeps_its_own_worker_log(tmp_path, fake_blender):
+    import re
+
+    tsv, out = tmp_path / "d.tsv", tmp_path / "out"
+    tsv.write_text("a\tUnu.\n", encoding="utf-8")
+    logs = []
+    for token in ("first-run", "second-run"):
+        run = fake_batch(tsv, out, fake_blender, "crash", token=token)
+        assert run.returncode == 1
+        logs.append(pathlib.Path(re.search(r"Blender stopped on this clip; see (\S+)", run.stdout).group(1)))
+    assert logs[0] != logs[1] and logs[0].parent.parent == out / ".rovis-batch"
+    assert [log.read_text() for log in logs] == ["fake blender first-run\n", "fake blender second-run\n"]
+
+
+def test_logs_are_never_written_through_a_link(tmp_path, fake_blender):
+    tsv, out = tmp_path / "d.tsv", tmp_path / "out"
+    tsv.write_text("a\tUnu.\n", encoding="utf-8")
+    out.mkdir()
+    elsewhere, victim = tmp_path / "elsewhere", tmp_path / "victim"
+    elsewhere.mkdir()
+    victim.write_text("keep me")
+    (out / ".rovis-batch").symlink_to(elsewhere)
+    refused = fake_batch(tsv, out, fake_blender)
+    assert refused.returncode == 1 and "is a link, not a folder, or not yours" in refused.stderr, refused.stderr
+    assert list(elsewhere.iterdir()) == []
+    (out / ".rovis-batch").unlink()
+    (out / ".rovis-batch").mkdir()
+    (out / ".rovis-batch" / "worker-0.log").symlink_to(victim)  # the old fixed name, placed in advance
+    assert fake_batch(tsv, out, fake_blender).returncode == 0
+    assert victim.read_text() == "keep me"
+    if os.geteuid() == 0:  # someone else's folder is refused too (only root can make one to test)
+        os.chown(out / ".rovis-batch", 12345, 12345)
+        tsv.write_text("a\tDoi.\n", encoding="utf-8")
+        assert "not yours" in fake_batch(tsv, out, fake_blender).stderr

@@ -411,6 +411,15 @@ TEST(Alignment, BadAudioGetsAClearError) {
   const Sound silence = read_sound(scratch("silence.wav"));
   EXPECT_NE(message_of([&] { align_recording(u, silence); }).find("no speech"), std::string::npos);
   EXPECT_NE(message_of([&] { align_recording(phonemize("."), silence); }).find("no words"), std::string::npos);
+  // Streamed from its file, silence is found before any decoding.
+  EXPECT_NE(message_of([&] { align_recording(u, scratch("silence.wav")); }).find("no speech"), std::string::npos);
+  // A sample that is not a number is named with its time (it used to end in "the time warp found no path").
+  Sound poisoned = synthesize(u, {"ro+f2", 150}).sound;
+  poisoned.samples[poisoned.samples.size() / 2] = std::nanf("");
+  EXPECT_NE(message_of([&] { align_recording(u, poisoned); }).find("not a number (NaN or infinite) at"), std::string::npos);
+  AlignSettings warp;
+  warp.method = AlignMethod::Warp;
+  EXPECT_NE(message_of([&] { align_recording(u, poisoned, warp); }).find("not a number"), std::string::npos);
 }
 
 TEST(Sound, ReadsResamplesAndWritesWav) {
@@ -598,6 +607,9 @@ TEST(Labels, BadTimesAreErrorsWithTheFileAndLine) {
     EXPECT_THROW(timing_from_labels(u, {bad}), Error);
   EXPECT_NO_THROW(timing_from_labels(u, {{Seconds{0.2}, Seconds{-1.0}, "bună"}, {Seconds{0.6}, Seconds{1.0}, "ziua"}}));
   EXPECT_THROW(read_alignment_json(R"({"format": "rovis.alignment", "words": [{"text": "bună", "start": "soon"}]})", "a.json"), DataError);
+  // Found by the labels fuzzer: a JSON that is a number, not an object, ended the process.
+  for (const char* not_an_object : {"1100", "[1, 2]", "\"rovis.alignment\"", "null", R"({"format": [1], "words": []})"})
+    EXPECT_THROW(read_alignment_json(not_an_object, "a.json"), DataError) << not_an_object;
 }
 
 // The Montreal Forced Aligner writes a words tier and a phones tier: the phones time RoVis's

@@ -93,7 +93,10 @@ def bake_point_cache(obj, path=None, frame_start=None, frame_end=None, allow_lar
     path = cache_path(obj) if path is None else path
     absolute = os.path.abspath(bpy.path.abspath(path))
     os.makedirs(os.path.dirname(absolute), exist_ok=True)
-    keys.write_pc2(absolute, weights, start_frame=float(frames[0]), sample_rate=1.0)  # whole, or not at all
+    # Written here, not by keys.write_pc2: its fixed "<path>.partial" name could be a placed link.
+    point_cache.write_pc2(absolute, len(obj.data.vertices), len(frames),
+                          lambda first, count: keys.bake(weights[first:first + count]),
+                          start_frame=float(frames[0]), sample_rate=1.0)  # whole, or not at all
     modifier = obj.modifiers.get(MODIFIER)
     made = modifier is None
     try:

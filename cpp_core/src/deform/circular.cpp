@@ -1,7 +1,10 @@
 // Circular interpolation (rovis/deform/circular.hpp, docs/circular.md).
 #include "rovis/deform/circular.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -18,6 +21,7 @@
 #include "circular_kernel.hpp"
 #include "head_anatomy.hpp"
 #include "rovis/core/error.hpp"
+#include "rovis/core/files.hpp"
 
 namespace rovis {
 namespace {
@@ -265,10 +269,16 @@ void write_circular_pc2(const std::filesystem::path& path, std::span<const glm::
   static_assert(std::endian::native == std::endian::little, "PC2 is little-endian");
   const std::size_t frames = keys.empty() ? 0 : weights.size() / keys.size();
   require_keys(basis, keys, weights.size(), frames);
-  const std::filesystem::path partial = path.string() + ".partial";
-  {
-    std::ofstream file(partial, std::ios::binary | std::ios::trunc);
-    if (!file) throw Error("cannot write " + partial.string());
+  // Written as rovis::write_file writes: an unpredictable temporary, never through a placed link.
+  write_file(path, [&](int descriptor) {
+    const auto put = [&](const void* data, std::size_t size) {
+      for (std::size_t done = 0; done < size;) {
+        const ssize_t n = ::write(descriptor, static_cast<const char*>(data) + done, size - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) throw Error("cannot write " + path.string() + ": " + std::strerror(errno));
+        done += static_cast<std::size_t>(n);
+      }
+    };
     char header[32] = "POINTCACHE2";
     const std::int32_t version = 1, points = static_cast<std::int32_t>(basis.size()), samples = static_cast<std::int32_t>(frames);
     std::memcpy(header + 12, &version, 4);
@@ -276,7 +286,7 @@ void write_circular_pc2(const std::filesystem::path& path, std::span<const glm::
     std::memcpy(header + 20, &start_frame, 4);
     std::memcpy(header + 24, &sample_rate, 4);
     std::memcpy(header + 28, &samples, 4);
-    file.write(header, sizeof header);
+    put(header, sizeof header);
     // Blocks of frames: baked in parallel, written in order, memory bounded by the block.
     const std::size_t block = std::max<std::size_t>(1, (64u << 20) / std::max<std::size_t>(1, basis.size() * sizeof(vec3)));
     std::vector<vec3> buffer;
@@ -284,11 +294,9 @@ void write_circular_pc2(const std::filesystem::path& path, std::span<const glm::
       const std::size_t count = std::min(block, frames - first);
       buffer.resize(count * basis.size());
       bake_frames(basis, keys, weights.subspan(first * keys.size(), count * keys.size()), count, buffer.data(), threads);
-      file.write(reinterpret_cast<const char*>(buffer.data()), static_cast<std::streamsize>(buffer.size() * sizeof(vec3)));
+      put(buffer.data(), buffer.size() * sizeof(vec3));
     }
-    if (!file.flush()) throw Error("cannot write " + partial.string());
-  }
-  std::filesystem::rename(partial, path);
+  });
 }
 
 }  // namespace rovis

@@ -112,7 +112,8 @@ std::string alignment_to_audacity(const Utterance& u, const Alignment& a) {
 
 Alignment alignment_from_json(const Utterance& u, std::string_view json) {
   const nlohmann::json j = nlohmann::json::parse(json, nullptr, false);
-  if (j.is_discarded() || j.value("format", "") != "rovis.alignment") throw DataError("alignment", 1, "not a rovis.alignment JSON document");
+  if (j.is_discarded() || !j.is_object() || !j.contains("format") || j["format"] != "rovis.alignment")  // (== on any type, never a throw)
+    throw DataError("alignment", 1, "not a rovis.alignment JSON document");
   try {
     const auto& words = j.at("words");
     const auto& phonemes = j.at("phonemes");

@@ -372,8 +372,10 @@ void place_on_landmarks(const Utterance& u, SampleSource& samples, AcousticAlign
 std::optional<AcousticAlignment> align_samples(const Utterance& u, SampleSource& samples, const std::filesystem::path& model) {
   if (u.words.empty()) throw Error("the text has no words to align");
   std::size_t total = 0;
-  const std::vector<std::pair<Seconds, Seconds>> quiet = silences(speech_energy(samples, total), Seconds{0.05});  // by energy: window cuts, and the check below
-  if (total == 0) throw Error("the recording has no speech in it: it is silent or empty");
+  const Features energy = speech_energy(samples, total);
+  // Checked before any decoding: six hours of silence took 2.35 GB before saying so.
+  if (const auto [first, last] = speech_span(energy); total == 0 || first > last) throw Error("the recording has no speech in it: it is silent or empty");
+  const std::vector<std::pair<Seconds, Seconds>> quiet = silences(energy, Seconds{0.05});  // by energy: window cuts, and the check below
   // A widened search also places a text that differs from the recording: the caller judges it by
   // its fit (`strained`).
   std::optional<AcousticAlignment> found = attempt(u, samples, total, model, false, quiet);

@@ -279,6 +279,7 @@ std::optional<Alignment> acoustic_alignment(const Utterance& u, const AlignSetti
 Alignment align_recording(const Utterance& u, const Sound& recording, const AlignSettings& settings) {
   if (u.words.empty()) throw Error("the text has no words to align");
   if (recording.samples.empty()) throw Error("the recording has no speech in it: it is silent or empty");
+  require_numbers(recording, "the recording");
   std::vector<Diagnostic> notes;
   if (settings.method == AlignMethod::Acoustic)
     if (auto out = acoustic_alignment(u, settings, [&](const std::filesystem::path& model) { return align_acoustic(u, recording, model); }, notes))

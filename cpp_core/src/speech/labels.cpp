@@ -248,7 +248,9 @@ std::vector<Label> read_subtitles(std::string_view content, std::string_view nam
 
 std::vector<Label> read_alignment_json(std::string_view content, std::string_view name) {
   const nlohmann::json j = nlohmann::json::parse(content, nullptr, false);
-  if (j.is_discarded() || j.value("format", "") != "rovis.alignment" || !j.contains("words")) throw DataError(name, 1, "not a rovis.alignment JSON file");
+  // value() throws a raw type_error on anything but an object, or on a field of another type.
+  if (j.is_discarded() || !j.is_object() || !j.contains("format") || j["format"] != "rovis.alignment" || !j.contains("words"))  // (== on any type, never a throw)
+    throw DataError(name, 1, "not a rovis.alignment JSON file");
   std::vector<Label> labels;
   try {
     for (const auto& w : j["words"]) labels.push_back({Seconds{w.value("start", 0.0)}, Seconds{w.value("end", -1.0)}, w.value("text", "")});

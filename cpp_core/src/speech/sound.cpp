@@ -38,6 +38,10 @@ SoundFile open_sound(const std::filesystem::path& path, SF_INFO& info) {
 
 constexpr sf_count_t kStreamBlock = 4096;  // frames of the file read at a time
 
+// What a header claims is not trusted for an allocation (a broken one claims exabytes): room for
+// up to an hour at 48 kHz is reserved ahead, and more grows as it is read.
+std::size_t reservable(double claimed) { return static_cast<std::size_t>(std::clamp(claimed, 0.0, 48000.0 * 3600.0)); }
+
 }  // namespace
 
 Sound read_sound(const std::filesystem::path& path) {
@@ -45,7 +49,7 @@ Sound read_sound(const std::filesystem::path& path) {
   const SoundFile file = open_sound(path, info);
   const auto channels = static_cast<std::size_t>(info.channels);
   Sound sound{info.samplerate, {}};
-  sound.samples.reserve(static_cast<std::size_t>(info.frames));
+  sound.samples.reserve(reservable(static_cast<double>(info.frames)));
   std::vector<float> block(4096 * channels);
   for (;;) {
     const sf_count_t frames = sf_readf_float(file.get(), block.data(), 4096);
@@ -58,8 +62,21 @@ Sound read_sound(const std::filesystem::path& path) {
   }
   if (sf_error(file.get()) != SF_ERR_NO_ERROR) throw Error("cannot read the audio file " + path.string() + ": " + sf_strerror(file.get()));
   if (sound.samples.empty()) throw Error(path.string() + " holds no audio samples");
+  require_numbers(sound, path.string());
   return sound;
 }
+
+namespace {
+// A NaN or an infinite sample would poison every feature after it (the warp then "found no path").
+void require_numbers(const float* samples, std::size_t count, std::size_t first, int rate, const std::string& what) {
+  for (std::size_t i = 0; i < count; ++i)
+    if (!std::isfinite(samples[i]))
+      throw Error(what + " has a sample that is not a number (NaN or infinite) at " + std::to_string(static_cast<double>(first + i) / rate).substr(0, 8) +
+                  " s");
+}
+}  // namespace
+
+void require_numbers(const Sound& sound, const std::string& what) { require_numbers(sound.samples.data(), sound.samples.size(), 0, sound.rate, what); }
 
 struct SoundStream::State {
   std::filesystem::path path;
@@ -70,6 +87,7 @@ struct SoundStream::State {
   std::vector<float> block, mono, converted;
   bool finished = false;  // the file is read and the converter drained
   bool any = false;       // the file held samples
+  std::size_t read = 0;   // frames of the file read so far
 };
 
 SoundStream::SoundStream(const std::filesystem::path& path, int rate) : state_(std::make_unique<State>()), rate_(rate) {
@@ -89,7 +107,7 @@ SoundStream::SoundStream(const std::filesystem::path& path, int rate) : state_(s
 SoundStream::~SoundStream() = default;
 
 std::size_t SoundStream::expected_samples() const {
-  return static_cast<std::size_t>(static_cast<double>(state_->info.frames) * state_->ratio) + 16;
+  return reservable(static_cast<double>(state_->info.frames) * state_->ratio + 16.0);
 }
 
 bool SoundStream::read(std::vector<float>& out) {
@@ -105,6 +123,8 @@ bool SoundStream::read(std::vector<float>& out) {
       for (std::size_t c = 0; c < channels; ++c) sum += s.block[static_cast<std::size_t>(f) * channels + c];
       s.mono[static_cast<std::size_t>(f)] = sum / static_cast<float>(channels);
     }
+    require_numbers(s.mono.data(), static_cast<std::size_t>(std::max<sf_count_t>(frames, 0)), s.read, s.info.samplerate, s.path.string());
+    s.read += static_cast<std::size_t>(std::max<sf_count_t>(frames, 0));
     s.any = s.any || frames > 0;
     SRC_DATA data{};
     data.data_in = s.mono.data();

@@ -3,6 +3,7 @@
 // and writing WAV. Everything downstream works on mono floats at kAnalysisRate.
 #include <filesystem>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace rovis {
@@ -44,6 +45,9 @@ Sound read_sound(const std::filesystem::path& path);
 // The same file at `rate`, resampled as it is read: the file's own samples are never all held
 // (an hour at 48 kHz would be 690 MB). The same errors.
 Sound read_sound(const std::filesystem::path& path, int rate);
+
+// Throws rovis::Error naming `what` and the time of the first sample that is NaN or infinite.
+void require_numbers(const Sound& sound, const std::string& what);
 
 // `sound` at `rate` (sinc resampling). Throws rovis::Error for a rate outside the range.
 Sound resampled(const Sound& sound, int rate);
