@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <new>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -188,6 +189,10 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const rovis::Error& e) {  // unreadable text, bad settings, a broken data file
     std::fprintf(stderr, "rovis: %s\n", rovis::printable_text(e.what()).c_str());
+    return 1;
+  } catch (const std::bad_alloc&) {  // its own message is only "std::bad_alloc"
+    std::fprintf(stderr, "rovis %.*s: out of memory: the input is too large for this machine (docs/limits.md)\n", static_cast<int>(command.size()),
+                 command.data());
     return 1;
   } catch (const std::exception& e) {  // batch: a file that cannot be written, Blender missing
     std::fprintf(stderr, "rovis %.*s: %s\n", static_cast<int>(command.size()), command.data(), rovis::printable_text(e.what()).c_str());
