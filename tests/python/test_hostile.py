@@ -24,7 +24,7 @@ CLI_CASES = [
     (["tracks", "--rate", "1e-9", "Bună"], 2, "--rate must be between 0.1 and 10"),
     (["tracks", "--fps", "1e9", "Bună"], 2, "--fps must be between 1 and 1000"),
     (["tracks", "--syllables-per-second", "inf", "Bună"], 2, "not a finite number"),
-    (["speak", "Bună", "--wpm", "10"], 2, "--wpm: '10' is not a whole number from 40 to 600"),
+    (["speak", "Bună", "--wpm", "10"], 2, "--wpm: '10' is not a whole number from 80 to 450"),
     (["batch", "x.tsv", "--out", "o", "--jobs", "-1"], 2, "--jobs: '-1' is not a whole number"),  # read as 4294967295
     (["tracks", "<pauză nan> Bună ziua"], 1, "a pause needs its length in seconds"),  # dropped every later word
     (["tracks", "<vesel nan>Bună</vesel>"], 1, "an emotion's intensity"),

@@ -10,6 +10,7 @@
 #include <mutex>
 
 #include "rovis/core/error.hpp"
+#include "rovis/core/limits.hpp"
 #include "rovis/text/normalize.hpp"
 
 namespace rovis {
@@ -249,8 +250,7 @@ void time_pauses(const Utterance& u, SpeechTimes& times, Seconds total) {
 }
 
 Synthesis synthesize(const Utterance& u, const VoiceSettings& voice) {
-  if (voice.words_per_minute < 80 || voice.words_per_minute > 450)
-    throw Error("espeak-ng speaks at 80 to 450 words a minute, not " + std::to_string(voice.words_per_minute));
+  checked(voice.words_per_minute, limits::kWordsPerMinute, "espeak-ng's words per minute");
   std::vector<int> first;
   const std::string text = espeak_text(u, first);
   Collected collected;

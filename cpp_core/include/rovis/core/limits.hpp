@@ -18,7 +18,7 @@ inline constexpr Range kFps{1.0, 1000.0};            // frames a second, sampled
 inline constexpr Range kTolerance{1e-6, 1.0};        // key fitting; a weight is a float: below 1e-6 nothing changes
 inline constexpr Range kRate{0.1, 10.0};             // the speech rate factor (1 is the engine's own pace)
 inline constexpr Range kSyllablesPerSecond{0.0, 30.0};  // 0: the rate factor decides
-inline constexpr Range kWordsPerMinute{40.0, 600.0};    // espeak-ng's voice
+inline constexpr Range kWordsPerMinute{80.0, 450.0};    // espeak-ng's voice: what it speaks
 inline constexpr double kLongestAnimation = 24.0 * 3600.0;  // seconds: a day of speech
 inline constexpr Range kTime{0.0, kLongestAnimation};       // a label's or a cue's time, seconds
 inline constexpr std::size_t kMostFrames = 2'000'000;       // sampled at once: 23 hours at 24 fps
