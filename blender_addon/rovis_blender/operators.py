@@ -182,10 +182,11 @@ class ROVIS_OT_mapping_fill(ActiveObjectOperator, bpy.types.Operator):
     bl_label = "Fill from Preset"
 
     def execute(self, context):
-        from .adapters import generate
+        from .adapters import character, generate
 
         preset = context.scene.rovis.preset
         try:
+            character.require_editable([context.active_object], "fill the mapping table of")
             count = generate.fill_mapping_table(context.active_object, None if preset == "AUTO" else preset)
         except (ValueError, RuntimeError) as error:
             self.report({"ERROR"}, str(error))
@@ -222,11 +223,12 @@ class ROVIS_OT_emotion_masks(ActiveObjectOperator, bpy.types.Operator):
     bl_label = "Mask Emotions"
 
     def execute(self, context):
-        from .adapters import generate, head
+        from .adapters import character, generate, head
 
         obj = context.active_object
         preset = context.scene.rovis.preset
         try:
+            character.require_editable([obj], "mask the emotion keys of")
             keys = generate.emotion_keys(obj, None if preset == "AUTO" else preset)
             masked = head.set_emotion_masks(obj, keys=keys)
         except (ValueError, RuntimeError) as error:

@@ -412,7 +412,8 @@ def test_a_linked_character_is_refused_not_reported_done(api, tmp_path):
         assert scene_state(scene) == before
     assert "RoVis Circular" not in head.modifiers and not (tmp_path / "ana.pc2").exists()
     bpy.context.view_layer.objects.active = head
-    for operator in (bpy.ops.rovis.generate, bpy.ops.rovis.clear, bpy.ops.rovis.bake_circular):
+    for operator in (bpy.ops.rovis.generate, bpy.ops.rovis.clear, bpy.ops.rovis.bake_circular, bpy.ops.rovis.mapping_fill,
+                     bpy.ops.rovis.emotion_masks):
         with pytest.raises(RuntimeError, match="linked"):
             operator()
     assert scene_state(scene) == before
