@@ -95,15 +95,17 @@ void write_file(const fs::path& path, const std::function<void(int)>& write) {
   }
 }
 
+void write_all(int descriptor, const void* data, std::size_t size, const fs::path& path) {
+  for (std::size_t done = 0; done < size;) {
+    const ssize_t n = ::write(descriptor, static_cast<const char*>(data) + done, size - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw Error("cannot write " + path.string() + ": " + reason());
+    done += static_cast<std::size_t>(n);
+  }
+}
+
 void write_file(const fs::path& path, const std::string& content) {
-  write_file(path, [&](int fd) {
-    for (std::size_t done = 0; done < content.size();) {
-      const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) throw Error("cannot write " + path.string() + ": " + reason());
-      done += static_cast<std::size_t>(n);
-    }
-  });
+  write_file(path, [&](int fd) { write_all(fd, content.data(), content.size(), path); });
 }
 
 }  // namespace rovis

@@ -1,14 +1,10 @@
 // Circular interpolation (rovis/deform/circular.hpp, docs/circular.md).
 #include "rovis/deform/circular.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <bit>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <numbers>
 #include <string>
 #include <thread>
@@ -271,14 +267,7 @@ void write_circular_pc2(const std::filesystem::path& path, std::span<const glm::
   require_keys(basis, keys, weights.size(), frames);
   // Written as rovis::write_file writes: an unpredictable temporary, never through a placed link.
   write_file(path, [&](int descriptor) {
-    const auto put = [&](const void* data, std::size_t size) {
-      for (std::size_t done = 0; done < size;) {
-        const ssize_t n = ::write(descriptor, static_cast<const char*>(data) + done, size - done);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) throw Error("cannot write " + path.string() + ": " + std::strerror(errno));
-        done += static_cast<std::size_t>(n);
-      }
-    };
+    const auto put = [&](const void* data, std::size_t size) { write_all(descriptor, data, size, path); };
     char header[32] = "POINTCACHE2";
     const std::int32_t version = 1, points = static_cast<std::int32_t>(basis.size()), samples = static_cast<std::int32_t>(frames);
     std::memcpy(header + 12, &version, 4);

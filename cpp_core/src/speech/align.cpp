@@ -4,11 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <map>
 #include <numeric>
+#include <stdexcept>
 #include <string>
 
+#include "rovis/core/limits.hpp"
 #include "rovis/core/tsv.hpp"
 #include "rovis/speech/acoustic.hpp"
 #include "rovis/speech/dtw.hpp"
@@ -189,7 +190,12 @@ double edge_rate(EdgeKind kind) {
     std::map<std::string, double, std::less<>> out;
     for (const TsvRow& row : parse_tsv(require_embedded_file("boundary_confidence.tsv"))) {
       if (row.fields.size() < 2) throw DataError("boundary_confidence.tsv", row.line, "expected kind <TAB> rate");
-      const double rate = std::strtod(std::string(row.fields[1]).c_str(), nullptr);
+      double rate = 0.0;
+      try {
+        rate = parse_number(row.fields[1], "a rate");  // strict, as every number RoVis reads
+      } catch (const std::invalid_argument& e) {
+        throw DataError("boundary_confidence.tsv", row.line, e.what());
+      }
       if (!(rate > 0.0 && rate <= 1.0)) throw DataError("boundary_confidence.tsv", row.line, "a rate must lie in (0, 1]");
       out.emplace(std::string(row.fields[0]), rate);
     }
