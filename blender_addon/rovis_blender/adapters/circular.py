@@ -93,7 +93,8 @@ def bake_point_cache(obj, path=None, frame_start=None, frame_end=None, allow_lar
     path = cache_path(obj) if path is None else path
     absolute = os.path.abspath(bpy.path.abspath(path))
     os.makedirs(os.path.dirname(absolute), exist_ok=True)
-    # Written here, not by keys.write_pc2: its fixed "<path>.partial" name could be a placed link.
+    # Written here in Python (point_cache.write_file). keys.write_pc2 wrote through a fixed
+    # "<path>.partial" then; it now uses rovis::write_file too, so this twin could go.
     point_cache.write_pc2(absolute, len(obj.data.vertices), len(frames),
                           lambda first, count: keys.bake(weights[first:first + count]),
                           start_frame=float(frames[0]), sample_rate=1.0)  # whole, or not at all
