@@ -9,9 +9,11 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "rovis/core/error.hpp"
@@ -82,6 +84,59 @@ TEST(Synthesis, SaysEveryWordInOrderWithItsPhonemes) {
   EXPECT_GT((s.times.word_start[3] - s.times.word_end[2]).count(), 0.1) << "copii. Astăzi";
   EXPECT_THROW(synthesize(u, {"xx-no-such-voice", 175}), Error);
   EXPECT_THROW(synthesize(u, {"ro", 20}), Error);
+}
+
+// Two syntheses are the same when their samples, espeak-ng's events and the word and phoneme
+// times are all exactly the same. A difference is summed up: how many differ, and by how much.
+void expect_same_synthesis(const Synthesis& a, const Synthesis& b, const std::string& which) {
+  EXPECT_EQ(a.sound.rate, b.sound.rate) << which;
+  EXPECT_EQ(a.sound.samples.size(), b.sound.samples.size()) << which << ": the number of samples";
+  const std::size_t common = std::min(a.sound.samples.size(), b.sound.samples.size());
+  std::size_t differing = 0, first = common;
+  for (std::size_t i = 0; i < common; ++i)
+    if (a.sound.samples[i] != b.sound.samples[i]) ++differing, first = std::min(first, i);
+  EXPECT_EQ(differing, 0u) << which << ": samples differ, the first at " << first;
+  ASSERT_EQ(a.phonemes.size(), b.phonemes.size()) << which << ": espeak-ng's events";
+  std::size_t events = 0;
+  for (std::size_t i = 0; i < a.phonemes.size(); ++i)
+    if (a.phonemes[i].ipa != b.phonemes[i].ipa || a.phonemes[i].start != b.phonemes[i].start || a.phonemes[i].word != b.phonemes[i].word) ++events;
+  EXPECT_EQ(events, 0u) << which << ": espeak-ng's events differ";
+  auto largest = [](const std::vector<Seconds>& x, const std::vector<Seconds>& y) {
+    double most = x.size() == y.size() ? 0.0 : std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < std::min(x.size(), y.size()); ++i) most = std::max(most, std::abs((x[i] - y[i]).count()));
+    return most;
+  };
+  EXPECT_EQ(largest(a.times.word_start, b.times.word_start), 0.0) << which << ": word starts differ (s)";
+  EXPECT_EQ(largest(a.times.word_end, b.times.word_end), 0.0) << which << ": word ends differ (s)";
+  EXPECT_EQ(largest(a.times.phonemes.start, b.times.phonemes.start), 0.0) << which << ": phoneme starts differ (s)";
+  EXPECT_EQ(largest(a.times.phonemes.end, b.times.phonemes.end), 0.0) << which << ": phoneme ends differ (s)";
+}
+
+// Issue 17: espeak-ng 1.51 carries state from one synthesis to the next (the phase of its pitch
+// flutter, its roughness cycle, a pause's stale lead-in), so the same text came out a few samples
+// and a few milliseconds different on each call in one process. Every call must start from the
+// state of a fresh process, as the CLI's one call does, whatever was said before it.
+TEST(Synthesis, IsTheSameOnEveryCallWhateverCameBefore) {
+  const Utterance u = phonemize("Bună ziua, copii. Astăzi mergem la școală.");
+  const Synthesis first = synthesize(u);
+  const Synthesis second = synthesize(u);
+  expect_same_synthesis(first, second, "the second call");
+  synthesize(phonemize("Seara, bunica ne citea povești despre zmei."), {"ro+f2", 150});  // another text and voice
+  const Synthesis third = synthesize(u);
+  expect_same_synthesis(first, third, "the third call, after another text and voice");
+  const Synthesis f2 = synthesize(u, {"ro+f2", 150}), f2_again = synthesize(u, {"ro+f2", 150});
+  expect_same_synthesis(f2, f2_again, "ro+f2 at 150 wpm, twice");
+}
+
+// Calls from several threads at once (Blender's and Python's) each give that same synthesis.
+TEST(Synthesis, CallsFromSeveralThreadsAtOnceAgree) {
+  const Utterance u = phonemize("Bună ziua, copii.");
+  const Synthesis reference = synthesize(u);
+  std::vector<Synthesis> results(4);
+  std::vector<std::thread> threads;
+  for (Synthesis& r : results) threads.emplace_back([&u, &r] { r = synthesize(u); });
+  for (std::thread& t : threads) t.join();
+  for (std::size_t i = 0; i < results.size(); ++i) expect_same_synthesis(reference, results[i], "thread " + std::to_string(i));
 }
 
 // espeak-ng and RoVis transcribe differently; each row is a rule the matching must survive.

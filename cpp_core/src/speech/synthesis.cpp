@@ -5,23 +5,36 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <mutex>
+#include <optional>
+#include <string>
+#include <string_view>
 
 #include "rovis/core/error.hpp"
 #include "rovis/core/limits.hpp"
 #include "rovis/text/normalize.hpp"
+
+#if !defined(_WIN32)
+#define ROVIS_SYNTHESIS_IN_A_CHILD 1
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#endif
 
 namespace rovis {
 namespace {
 
 // What the callback collects during one espeak_Synth.
 struct Collected {
-  std::vector<float> samples;
+  std::vector<std::int16_t> samples;
   struct Event {
-    int milliseconds;
-    int text_position;  // 1-based code point in the text given to espeak
+    std::int32_t milliseconds;
+    std::int32_t text_position;  // 1-based code point in the text given to espeak
     std::string ipa;
   };
   std::vector<Event> phonemes;
@@ -29,33 +42,230 @@ struct Collected {
 
 int collect(short* wav, int count, espeak_EVENT* events) {
   auto* into = static_cast<Collected*>(events->user_data);
-  if (wav != nullptr && count > 0)
-    for (int i = 0; i < count; ++i) into->samples.push_back(static_cast<float>(wav[i]) / 32768.0f);
+  if (wav != nullptr && count > 0) into->samples.insert(into->samples.end(), wav, wav + count);
   for (espeak_EVENT* e = events; e->type != espeakEVENT_LIST_TERMINATED; ++e)
     if (e->type == espeakEVENT_PHONEME)
       into->phonemes.push_back({e->audio_position, e->text_position, std::string(e->id.string, strnlen(e->id.string, sizeof e->id.string))});
   return 0;
 }
 
-// espeak-ng keeps one global synthesizer: it is set up once, and calls take turns.
+// espeak-ng keeps one global synthesizer: it is set up once, and calls on it take turns.
 std::mutex& espeak_lock() {
   static std::mutex lock;
   return lock;
 }
 
-// Started once: espeak_Terminate waits forever in synchronous mode (espeak-ng 1.51). The
-// library keeps state from one synthesis to the next, so the same text comes out a few samples
-// different each time (up to 10 ms); the alignment does not depend on such detail. Call with
-// espeak_lock() held. Returns the sample rate.
+// Started once: espeak_Terminate waits forever in synchronous mode (espeak-ng 1.51), so the
+// library cannot be restarted. The voice list is read here too, once: it is no part of the
+// synthesizer's state, and every child would read it again (1.3 ms). Call with espeak_lock()
+// held. Returns the sample rate.
 int start_espeak() {
   static const int rate = [] {
     const int r = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, nullptr,
                                     espeakINITIALIZE_PHONEME_EVENTS | espeakINITIALIZE_PHONEME_IPA | espeakINITIALIZE_DONT_EXIT);
-    if (r > 0) espeak_SetSynthCallback(collect);
+    if (r > 0) {
+      espeak_SetSynthCallback(collect);
+      espeak_ListVoices(nullptr);
+    }
     return r;
   }();
   if (rate <= 0) throw Error("espeak-ng cannot start: is its data installed (Debian package espeak-ng-data)?");
   return rate;
+}
+
+enum class Said : std::uint32_t { Ok = 0, NoVoice = 1, Failed = 2 };
+
+// One synthesis on espeak-ng's state as it stands, which it changes (see synthesize_afresh).
+Said say(const std::string& text, const VoiceSettings& voice, Collected& into) {
+  if (espeak_SetVoiceByName(voice.voice.c_str()) != EE_OK) return Said::NoVoice;
+  espeak_SetParameter(espeakRATE, voice.words_per_minute, 0);
+  if (espeak_Synth(text.c_str(), text.size() + 1, 0, POS_CHARACTER, 0, espeakCHARS_UTF8, nullptr, &into) != EE_OK ||
+      espeak_Synchronize() != EE_OK)
+    return Said::Failed;
+  return Said::Ok;
+}
+
+#ifdef ROVIS_SYNTHESIS_IN_A_CHILD
+// What the child sends back: the payload's size, then the outcome, the samples and the events,
+// each count before its items, in this machine's byte order.
+void put(std::string& out, const void* data, std::size_t size) { out.append(static_cast<const char*>(data), size); }
+template <class T>
+void put(std::string& out, T value) { put(out, &value, sizeof value); }
+
+std::string message(Said said, const Collected& c) {
+  std::string out;
+  out.reserve(32 + c.samples.size() * sizeof(std::int16_t) + c.phonemes.size() * 24);
+  put(out, std::uint64_t{0});  // the payload's size, filled in below
+  put(out, static_cast<std::uint32_t>(said));
+  put(out, static_cast<std::uint64_t>(c.samples.size()));
+  put(out, c.samples.data(), c.samples.size() * sizeof(std::int16_t));
+  put(out, static_cast<std::uint64_t>(c.phonemes.size()));
+  for (const Collected::Event& e : c.phonemes) {
+    put(out, e.milliseconds);
+    put(out, e.text_position);
+    put(out, static_cast<std::uint32_t>(e.ipa.size()));
+    put(out, e.ipa.data(), e.ipa.size());
+  }
+  const auto size = static_cast<std::uint64_t>(out.size() - sizeof(std::uint64_t));
+  std::memcpy(out.data(), &size, sizeof size);
+  return out;
+}
+
+// The message read back; throws when it is cut short or malformed.
+class Reader {
+ public:
+  explicit Reader(std::string_view bytes) : bytes_(bytes) {}
+  void take(void* into, std::size_t size) {
+    if (size > bytes_.size() - at_) throw Error("espeak-ng's synthesis process sent a malformed reply");
+    std::memcpy(into, bytes_.data() + at_, size);
+    at_ += size;
+  }
+  template <class T>
+  T take() {
+    T value{};
+    take(&value, sizeof value);
+    return value;
+  }
+  std::size_t left() const { return bytes_.size() - at_; }
+
+ private:
+  std::string_view bytes_;
+  std::size_t at_ = 0;
+};
+
+Said read_message(std::string_view bytes, Collected& into) {
+  Reader r(bytes);
+  const auto said = static_cast<Said>(r.take<std::uint32_t>());
+  const auto samples = r.take<std::uint64_t>();
+  if (samples > r.left() / sizeof(std::int16_t)) throw Error("espeak-ng's synthesis process sent a malformed reply");
+  into.samples.resize(static_cast<std::size_t>(samples));
+  r.take(into.samples.data(), into.samples.size() * sizeof(std::int16_t));
+  const auto events = r.take<std::uint64_t>();
+  if (events > r.left() / 12) throw Error("espeak-ng's synthesis process sent a malformed reply");
+  into.phonemes.resize(static_cast<std::size_t>(events));
+  for (Collected::Event& e : into.phonemes) {
+    e.milliseconds = r.take<std::int32_t>();
+    e.text_position = r.take<std::int32_t>();
+    e.ipa.resize(r.take<std::uint32_t>());
+    r.take(e.ipa.data(), e.ipa.size());
+  }
+  return said;
+}
+
+bool write_all(int fd, const std::string& bytes) {
+  for (std::size_t done = 0; done < bytes.size();) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    done += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+// Reads exactly `size` bytes; false when the pipe ends first.
+bool read_all(int fd, char* into, std::size_t size) {
+  for (std::size_t done = 0; done < size;) {
+    const ssize_t n = ::read(fd, into + done, size - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    done += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+// Reads the length-prefixed reply, not to the end of the pipe: a process that another thread
+// forks meanwhile may hold a copy of its write end. False when the child ends before all of it.
+bool read_reply(int fd, std::string& payload) {
+  std::uint64_t size = 0;
+  if (!read_all(fd, reinterpret_cast<char*>(&size), sizeof size)) return false;
+  payload.resize(static_cast<std::size_t>(size));
+  return read_all(fd, payload.data(), payload.size());
+}
+
+// The child: it only synthesizes, writes its reply and leaves with _exit, so that nothing of the
+// parent's (Blender's threads, Python, atexit handlers, stdio buffers) runs in it. A crash in
+// espeak-ng ends the child with the default action, not with the parent's crash handler.
+[[noreturn]] void synthesize_in_child(int out, const std::string& text, const VoiceSettings& voice) {
+  for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) {
+    struct sigaction action {};
+    action.sa_handler = SIG_DFL;
+    sigemptyset(&action.sa_mask);
+    sigaction(sig, &action, nullptr);
+  }
+  int code = 0;
+  try {
+    Collected c;
+    const Said said = say(text, voice, c);
+    code = write_all(out, message(said, c)) ? 0 : 2;
+  } catch (...) {
+    code = 3;
+  }
+  _exit(code);
+}
+
+// Runs say() in a child process forked from this one. This process calls espeak_Initialize and
+// never synthesizes, so every child starts from the state a fresh process has, the state the CLI's
+// one synthesis starts from. Several children may run at once. nullopt when no child could be
+// started (fork or pipe failed: out of processes or memory).
+std::optional<Said> say_in_a_child(const std::string& text, const VoiceSettings& voice, Collected& into) {
+  std::array<int, 2> pipe_fds{};
+#ifdef __linux__
+  if (::pipe2(pipe_fds.data(), O_CLOEXEC) != 0) return std::nullopt;
+#else
+  if (::pipe(pipe_fds.data()) != 0) return std::nullopt;
+  for (int fd : pipe_fds) ::fcntl(fd, F_SETFD, FD_CLOEXEC);
+#endif
+  pid_t child = -1;
+  {
+    // Not while an in-process synthesis (the fallback below) is half done in another thread.
+    const std::lock_guard<std::mutex> hold(espeak_lock());
+    child = ::fork();
+    if (child == 0) synthesize_in_child(pipe_fds[1], text, voice);
+  }
+  ::close(pipe_fds[1]);
+  if (child < 0) {
+    ::close(pipe_fds[0]);
+    return std::nullopt;
+  }
+  std::string payload;
+  bool complete = false;
+  try {
+    complete = read_reply(pipe_fds[0], payload);
+  } catch (...) {  // no memory for the reply: the child is still reaped
+    complete = false;
+  }
+  ::close(pipe_fds[0]);
+  int status = 0;
+  pid_t waited = -1;
+  do waited = ::waitpid(child, &status, 0);
+  while (waited < 0 && errno == EINTR);
+  // waitpid fails (ECHILD) when the application ignores SIGCHLD or reaps every child itself; a
+  // complete reply is enough then.
+  if (!complete) {
+    std::string why = "espeak-ng's synthesis process ended before it replied";
+    if (waited == child && WIFSIGNALED(status)) why.append(" (signal ").append(std::to_string(WTERMSIG(status))).append(")");
+    else if (waited == child && WIFEXITED(status)) why.append(" (exit code ").append(std::to_string(WEXITSTATUS(status))).append(")");
+    throw Error(why);
+  }
+  return read_message(payload, into);
+}
+#endif
+
+// Says the text from the state espeak-ng has right after espeak_Initialize, whatever was said
+// before (issue 17). espeak-ng 1.51 carries state from one synthesis to the next that nothing
+// outside it can reset (the pitch flutter's phase and the roughness cycle, statics in wavegen.c;
+// a stale lead-in pause in phonemelist.c, fixed in 1.52), which made a later call up to a few
+// hundred samples longer and its events up to 17 ms later (docs/audio.md). So on POSIX each
+// synthesis runs in a child process. Where there is no fork (Windows, for now) or none could be
+// started, it runs in this process, and the calls after that one may differ slightly again.
+// Call after start_espeak().
+Said synthesize_afresh(const std::string& text, const VoiceSettings& voice, Collected& into) {
+#ifdef ROVIS_SYNTHESIS_IN_A_CHILD
+  if (const std::optional<Said> said = say_in_a_child(text, voice, into)) return *said;
+  into = Collected{};
+#endif
+  const std::lock_guard<std::mutex> hold(espeak_lock());
+  return say(text, voice, into);
 }
 
 // The capital of a Romanian small letter (the words come lower case from the front end).
@@ -258,14 +468,17 @@ Synthesis synthesize(const Utterance& u, const VoiceSettings& voice) {
   {
     const std::lock_guard<std::mutex> hold(espeak_lock());
     rate = start_espeak();
-    if (espeak_SetVoiceByName(voice.voice.c_str()) != EE_OK) throw Error("espeak-ng has no voice '" + voice.voice + "' (try ro, ro+m3, ro+f2)");
-    espeak_SetParameter(espeakRATE, voice.words_per_minute, 0);
-    if (espeak_Synth(text.c_str(), text.size() + 1, 0, POS_CHARACTER, 0, espeakCHARS_UTF8, nullptr, &collected) != EE_OK ||
-        espeak_Synchronize() != EE_OK)
-      throw Error("espeak-ng could not synthesize the text");
+  }
+  switch (synthesize_afresh(text, voice, collected)) {
+    case Said::Ok: break;
+    case Said::NoVoice: throw Error(std::string("espeak-ng has no voice '").append(voice.voice).append("' (try ro, ro+m3, ro+f2)"));
+    case Said::Failed:
+    default: throw Error("espeak-ng could not synthesize the text");
   }
   Synthesis s;
-  s.sound = Sound{rate, std::move(collected.samples)};
+  std::vector<float> samples(collected.samples.size());
+  std::transform(collected.samples.begin(), collected.samples.end(), samples.begin(), [](std::int16_t v) { return static_cast<float>(v) / 32768.0f; });
+  s.sound = Sound{rate, std::move(samples)};
   const double total = s.sound.seconds();
   for (std::size_t i = 0; i < collected.phonemes.size(); ++i) {
     const auto& e = collected.phonemes[i];

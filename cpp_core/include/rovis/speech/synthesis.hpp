@@ -39,9 +39,12 @@ struct Synthesis {
   SpeechTimes times;                     // the same timing on RoVis's words and phonemes
 };
 
-// Says the utterance's words (as spoken: numbers spelled out) with its pauses. Thread-safe (the
-// library's state is shared, so calls take turns). Throws rovis::Error for an unknown voice, a
-// rate out of range, or a missing espeak-ng.
+// Says the utterance's words (as spoken: numbers spelled out) with its pauses. The same utterance
+// and voice give the same samples and events on every call, equal to the CLI's (issue 17): on
+// POSIX each synthesis runs in a child process forked from espeak-ng's freshly started state
+// (docs/audio.md, "The synthesizer's timing"). Thread-safe: calls from several threads run at
+// once, each in its own child. Throws rovis::Error for an unknown voice, a rate out of range, a
+// missing espeak-ng, or a synthesis process that ended without its reply.
 Synthesis synthesize(const Utterance& u, const VoiceSettings& voice = {});
 
 // RoVis's phonemes of each word timed from espeak-ng's: a weighted edit-distance alignment per
