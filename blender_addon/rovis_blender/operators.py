@@ -96,6 +96,7 @@ class ROVIS_OT_generate(ActiveObjectOperator, bpy.types.Operator):
         try:
             # The panel's settings are checked before Align may add markers or a sound.
             generate.check_settings(frame_start=settings.frame_start, **options)
+            generate.require_editable(context.active_object, context.scene)  # a linked character or scene, too
             timing, frame_start = audio.stored_timing(context.scene, text)
             result = generate.generate(context.active_object, text, frame_start=frame_start, timing=timing,
                                        preset=None if settings.preset == "AUTO" else settings.preset, **options)
@@ -295,6 +296,29 @@ def draw_export_menu(self, context):
     self.layout.operator(ROVIS_OT_export_fbx.bl_idname)
 
 
+def _confirm_large_bake(operator, context, event):
+    """An invoke's answer for a Circular bake of the active object: {"CANCELLED"} (reported) when
+    its size cannot be worked out, a confirmation naming the size when it is over 1 GiB (asked,
+    not refused: the user sees the size and confirms; then allow_large), else execute()."""
+    from .adapters import circular
+    from .logic import point_cache
+
+    try:
+        size = circular.bake_size(context.active_object)
+    except (ValueError, RuntimeError) as error:
+        operator.report({"ERROR"}, str(error))
+        return {"CANCELLED"}
+    if size > point_cache.LARGE:
+        operator.allow_large = True
+        message = f"Write a {size / 1e9:.1f} GB point cache?"
+        try:  # 4.1+ shows a message; 3.4's dialog has only the operator's name
+            return context.window_manager.invoke_confirm(operator, event, title=operator.bl_label, message=message)
+        except TypeError:
+            operator.report({"WARNING"}, message)
+            return context.window_manager.invoke_confirm(operator, event)
+    return operator.execute(context)
+
+
 class ROVIS_OT_bake_circular(ActiveObjectOperator, bpy.types.Operator):
     """Bake the shape-key animation with circular (volume-keeping) arcs into a point cache played by a Mesh Cache modifier"""
 
@@ -305,24 +329,7 @@ class ROVIS_OT_bake_circular(ActiveObjectOperator, bpy.types.Operator):
                                         description="Write a point cache over 1 GiB (the button asks first)")
 
     def invoke(self, context, event):
-        from .adapters import circular
-        from .logic import point_cache
-
-        obj = context.active_object
-        try:
-            size = circular.bake_size(obj)
-        except (ValueError, RuntimeError) as error:
-            self.report({"ERROR"}, str(error))
-            return {"CANCELLED"}
-        if size > point_cache.LARGE:  # asked, not refused: the user sees the size and confirms
-            self.allow_large = True
-            message = f"Write a {size / 1e9:.1f} GB point cache?"
-            try:  # 4.1+ shows a message; 3.4's dialog has only the operator's name
-                return context.window_manager.invoke_confirm(self, event, title="Bake Circular", message=message)
-            except TypeError:
-                self.report({"WARNING"}, message)
-                return context.window_manager.invoke_confirm(self, event)
-        return self.execute(context)
+        return _confirm_large_bake(self, context, event)
 
     def execute(self, context):
         from .adapters import circular
@@ -337,16 +344,45 @@ class ROVIS_OT_bake_circular(ActiveObjectOperator, bpy.types.Operator):
         return {"FINISHED"}
 
 
+INTERPOLATIONS = (("LINEAR", "Linear", "Blender's shape keys: straight lines between shapes"),
+                  ("CIRCULAR", "Circular", "Arcs that keep turning parts (a jaw) their size: baked to a point cache"))
+
+
+class ROVIS_OT_interpolation(ActiveObjectOperator, bpy.types.Operator):
+    """How the active object's shape keys blend: Blender's straight lines, or arcs (baked to a point cache)"""
+
+    bl_idname = "rovis.interpolation"
+    bl_label = "Interpolation"
+
+    interpolation: bpy.props.EnumProperty(name="Interpolation", items=INTERPOLATIONS)
+    allow_large: bpy.props.BoolProperty(name="Allow a large bake", default=False, options={"HIDDEN", "SKIP_SAVE"},
+                                        description="Write a point cache over 1 GiB (the menu asks first)")
+
+    def invoke(self, context, event):
+        if self.interpolation == "CIRCULAR":
+            return _confirm_large_bake(self, context, event)
+        return self.execute(context)
+
+    def execute(self, context):
+        from .adapters import circular
+
+        obj = context.active_object
+        try:  # the setting changes only with what the object plays
+            summary = circular.set_interpolation(obj, self.interpolation, allow_large=self.allow_large)
+        except (ValueError, RuntimeError, OSError) as error:
+            self.report({"ERROR"}, str(error))
+            return {"CANCELLED"}
+        if summary is None:
+            self.report({"INFO"}, f"RoVis: '{obj.name}' plays Blender's linear shape keys")
+        else:
+            self.report({"INFO"}, f"RoVis: {summary['frames']} frames of arcs in {summary['path']}")
+        return {"FINISHED"}
+
+
 def _update_interpolation(obj, context):
     from .adapters import circular
 
-    if obj.rovis_interpolation == "LINEAR":
-        circular.unbake(obj)
-    elif obj.type == "MESH" and obj.data.shape_keys is not None:
-        try:
-            circular.bake_point_cache(obj)
-        except (ValueError, RuntimeError, OSError) as error:  # an update cannot report: Bake Circular does
-            print(f"RoVis: circular bake of '{obj.name}' failed: {error}")
+    circular.interpolation_changed(obj)  # the panel chooses through ROVIS_OT_interpolation, which reports
 
 
 def draw_add_menu(self, context):
@@ -374,9 +410,7 @@ properties = {
         default=0.0, min=0.0, max=1.0, subtype="FACTOR", update=_update_transparency),
     "rovis_interpolation": bpy.props.EnumProperty(
         name="Interpolation", description="How shape keys blend: Blender's straight lines, or arcs (baked)",
-        items=(("LINEAR", "Linear", "Blender's shape keys: straight lines between shapes"),
-               ("CIRCULAR", "Circular", "Arcs that keep turning parts (a jaw) their size: baked to a point cache")),
-        default="LINEAR", update=_update_interpolation),
+        items=INTERPOLATIONS, default="LINEAR", update=_update_interpolation),
     "rovis_cutaway": bpy.props.BoolProperty(
         name="Cut-away", description="Hide the left half: a mid-sagittal view of lips, teeth and tongue",
         default=False, update=_update_cutaway),
@@ -384,5 +418,5 @@ properties = {
 
 classes = (ROVIS_OT_describe_text, ROVIS_OT_add_head, ROVIS_OT_generate, ROVIS_OT_clear, ROVIS_OT_align, ROVIS_OT_preview,
            ROVIS_OT_mapping_fill, ROVIS_OT_mapping_edit, ROVIS_OT_emotion_masks, ROVIS_OT_export_gltf,
-           ROVIS_OT_export_fbx, ROVIS_OT_bake_circular)
+           ROVIS_OT_export_fbx, ROVIS_OT_bake_circular, ROVIS_OT_interpolation)
 menus = ((bpy.types.VIEW3D_MT_mesh_add, draw_add_menu), (bpy.types.TOPBAR_MT_file_export, draw_export_menu))

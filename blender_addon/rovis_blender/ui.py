@@ -103,7 +103,9 @@ class VIEW3D_PT_rovis(SidebarPanel, bpy.types.Panel):
 
         if obj is not None and obj.type == "MESH" and obj.data.shape_keys is not None:
             row = layout.row(align=True)
-            row.prop(obj, "rovis_interpolation", text="")
+            # The operator's menu, not the property: a bake that fails is reported, a large one asked.
+            shown = obj.bl_rna.properties["rovis_interpolation"].enum_items[obj.rovis_interpolation].name
+            row.operator_menu_enum("rovis.interpolation", "interpolation", text=tr(shown))
             row.operator("rovis.bake_circular", text="", icon="FILE_REFRESH")
 
         row = layout.row()

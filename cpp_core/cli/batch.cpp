@@ -6,11 +6,13 @@
 // one at a time over a pipe: a slow clip does not hold up the others.
 //
 // Each run has its own folder, DIR/.rovis-batch/run-<UTC time>-<random>/, for the workers' logs
-// and every file of a clip while it is made. Only when Blender reports the clip done, and the
-// batch was not stopped, does the core rename the files to their final names and then write
-// the clip's manifest, DIR/.<id>.manifest.json: a hash of what made the clip and the files with
-// their sizes. A stopped batch resumes where it was: a clip is skipped only when its manifest
-// matches the line and every file it lists is there, whole.
+// and every file of a clip while it is made. A run holds a lock on its folder (flock) as long as
+// it lives; the system drops it when the run ends, however it ends. A new run keeps the newest
+// five folders and removes older ones that no run holds. Only when Blender reports the clip
+// done, and the batch was not stopped, does the core rename the files to their final names and
+// then write the clip's manifest, DIR/.<id>.manifest.json: a hash of what made the clip and the
+// files with their sizes. A stopped batch resumes where it was: a clip is skipped only when its
+// manifest matches the line and every file it lists is there, whole.
 #include "batch.hpp"
 #include "files.hpp"
 #include "rovis/core/limits.hpp"
@@ -18,6 +20,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -29,10 +32,12 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <ctime>
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -219,22 +224,88 @@ void finish_clip(const Options& o, const fs::path& run, const Clip& c) {
   write_atomically(manifest_path(o, c), manifest.dump() + "\n");
 }
 
+// An open descriptor, closed (and any lock on it dropped) when it goes.
+class Descriptor {
+ public:
+  Descriptor() = default;
+  explicit Descriptor(int fd) : fd_(fd) {}
+  ~Descriptor() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  Descriptor(Descriptor&& other) noexcept : fd_(other.fd_) { other.fd_ = -1; }
+  Descriptor& operator=(Descriptor&&) = delete;
+  Descriptor(const Descriptor&) = delete;
+  Descriptor& operator=(const Descriptor&) = delete;
+  int get() const { return fd_; }
+
+ private:
+  int fd_ = -1;
+};
+
+// A folder opened without following a link, or -1.
+Descriptor open_folder(const fs::path& path) {
+  return Descriptor(::open(path.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
+}
+
+// A run's folder, locked by this run while `lock` is open: in use, no other run removes it.
+struct RunFolder {
+  fs::path path;
+  Descriptor lock;
+};
+
+constexpr std::size_t kKeptRuns = 5;  // the newest run folders, kept with their logs whatever their state
+
+// Removes the run folders in `base` older than the newest kKeptRuns that no run holds (a run
+// that ended, or was killed, let its lock go). Names sort by their UTC time. Called while
+// holding base's lock, under which every run makes and locks its folder, so a folder never
+// goes between its making and its locking. What cannot be removed now stays for the next run.
+void prune_runs(const fs::path& base, const fs::path& own) {
+  std::vector<std::string> runs;
+  std::error_code error;
+  for (const fs::directory_entry& entry : fs::directory_iterator(base, error)) {
+    const std::string name = entry.path().filename().string();
+    if (name.starts_with("run-") && entry.is_directory(error) && !entry.is_symlink(error)) runs.push_back(name);
+  }
+  if (runs.size() <= kKeptRuns) return;
+  std::sort(runs.begin(), runs.end(), std::greater<>());
+  for (std::size_t i = kKeptRuns; i < runs.size(); ++i) {
+    const fs::path run = base / runs[i];
+    if (run == own) continue;
+    const Descriptor folder = open_folder(run);
+    if (folder.get() < 0 || ::flock(folder.get(), LOCK_EX | LOCK_NB) != 0) continue;  // in use by a run
+    fs::remove_all(run, error);
+  }
+}
+
 // DIR/.rovis-batch must be ours: a link there (or someone else's folder) would take the logs
 // and the clips' files anywhere. In it, a fresh folder per run, so no run overwrites another's.
-fs::path make_run_folder(const Options& o) {
+RunFolder make_run_folder(const Options& o) {
   const fs::path base = o.out / ".rovis-batch";
   if (::mkdir(base.c_str(), 0700) != 0 && errno != EEXIST) throw std::runtime_error("cannot make " + base.string());
+  const Descriptor base_lock = open_folder(base);
   struct stat info {};
-  if (::lstat(base.c_str(), &info) != 0 || !S_ISDIR(info.st_mode) || info.st_uid != ::geteuid())
+  if (base_lock.get() < 0 || ::fstat(base_lock.get(), &info) != 0 || !S_ISDIR(info.st_mode) || info.st_uid != ::geteuid())
     throw std::runtime_error(base.string() + " is a link, not a folder, or not yours: remove it and run again");
+  // Runs starting at once take turns here: each makes and locks its folder, then prunes.
+  const auto cannot_lock = [](const fs::path& path) {
+    std::string message = "cannot lock ";  // (appended: GCC 12 warns falsely of overlap on a chain of +)
+    return std::runtime_error(message.append(path.string()).append(": ").append(std::strerror(errno)));
+  };
+  while (::flock(base_lock.get(), LOCK_EX) != 0)
+    if (errno != EINTR) throw cannot_lock(base);
   const std::time_t now = std::time(nullptr);
   std::tm utc{};
   ::gmtime_r(&now, &utc);
   char stamp[32];
   std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", &utc);
-  std::string name = (base / ("run-" + std::string(stamp) + "-XXXXXX")).string();
+  std::string name = (base / "run-").string();
+  name.append(stamp).append("-XXXXXX");
   if (::mkdtemp(name.data()) == nullptr) throw std::runtime_error("cannot make a folder in " + base.string());
-  return name;
+  RunFolder run{name, open_folder(name)};
+  if (run.lock.get() < 0 || ::flock(run.lock.get(), LOCK_EX | LOCK_NB) != 0)
+    throw cannot_lock(name);
+  prune_runs(base, run.path);
+  return run;
 }
 
 struct Worker {
@@ -478,7 +549,8 @@ int batch_command(int argc, char** argv) {
   for (Clip& c : clips)
     if (c.status != Status::kFailed && done_before(o, c)) c.status = Status::kSkipped;
   const bool work = std::any_of(clips.begin(), clips.end(), [](const Clip& c) { return c.status == Status::kPending; });
-  const fs::path run = work ? make_run_folder(o) : fs::path();
+  const RunFolder folder = work ? make_run_folder(o) : RunFolder{};  // locked until the batch returns
+  const fs::path& run = folder.path;
   std::deque<std::size_t> queue;
   for (std::size_t i = 0; i < clips.size(); ++i) {
     Clip& c = clips[i];

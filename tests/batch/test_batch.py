@@ -244,3 +244,52 @@ def test_logs_are_never_written_through_a_link(tmp_path, fake_blender):
         os.chown(out / ".rovis-batch", 12345, 12345)
         tsv.write_text("a\tDoi.\n", encoding="utf-8")
         assert "not yours" in fake_batch(tsv, out, fake_blender).stderr
+
+
+def test_old_run_folders_go_but_the_newest_and_those_in_use_stay(tmp_path, fake_blender):
+    import signal
+    import time
+
+    tsv, out, mark = tmp_path / "d.tsv", tmp_path / "out", tmp_path / "mark"
+    tsv.write_text("a\tUnu.\n", encoding="utf-8")
+    runs = out / ".rovis-batch"
+    # A run at work: its Blender is on the clip until stopped.
+    busy = subprocess.Popen([CLI, "batch", str(tsv), "--out", str(out), "--blender", str(fake_blender)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
+                            env=dict(os.environ, FAKE_MODE="hang", FAKE_MARK=str(mark)))
+    try:
+        for _ in range(600):
+            if mark.exists():
+                break
+            time.sleep(0.05)
+        assert mark.exists(), "the fake Blender never started the clip"
+        [in_use] = list(runs.iterdir())
+        # Runs from before: two of long ago that ended (one killed, its files left), and five
+        # dated later than any real one, so that they are the newest five.
+        old = [runs / f"run-20000101T00000{i}Z-old{i:03d}" for i in range(2)]
+        newest = [runs / f"run-29991231T00000{i}Z-new{i:03d}" for i in range(5)]
+        for folder in old + newest:
+            folder.mkdir()
+            (folder / "worker-0.log").write_text("a log")
+        (old[0] / "a.glb").write_text("left by a run that was killed")
+        (runs / "notes.txt").write_text("not a run's")
+        second = fake_batch(tsv, out, fake_blender)  # while the first is still at work
+        assert second.returncode == 0, second.stdout + second.stderr
+        left = {p.name for p in runs.iterdir()}
+        assert not left & {f.name for f in old}, "older runs that ended go, whatever they left"
+        assert {f.name for f in newest} <= left, "the newest five stay"
+        assert in_use.name in left and (in_use / "worker-0.log").exists(), "a run at work keeps its folder"
+        [own] = left - {f.name for f in newest} - {in_use.name, "notes.txt"}
+        assert (runs / own / "worker-0.log").read_text() == "fake blender \n", "the run's own log, though not among the newest"
+        os.killpg(busy.pid, signal.SIGINT)
+        stdout, stderr = busy.communicate(timeout=60)
+    finally:
+        if busy.poll() is None:
+            os.killpg(busy.pid, signal.SIGKILL)
+    assert busy.returncode == 130 and "stopped" in stderr, stdout + stderr
+    # The next run: both earlier runs have ended and are older than the newest five.
+    third = fake_batch(tsv, out, fake_blender, "ok", "--fps", "30")
+    assert third.returncode == 0, third.stdout + third.stderr
+    left = {p.name for p in runs.iterdir()}
+    assert in_use.name not in left and own not in left
+    assert {f.name for f in newest} | {"notes.txt"} < left and len(left) == 7

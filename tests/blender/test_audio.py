@@ -129,3 +129,43 @@ def test_align_of_a_hidden_text_numbers_its_markers_and_reports_no_word(api, cap
     assert "words timed" in shown, "the reports were seen"
     assert not {"mămăligă", "caldă", "copii", "😀"} & set(shown.replace(",", " ").split()), shown
     settings.hide_text = False
+
+
+def audio_state(scene):
+    """What an Align writes into a scene: its markers, its sound strips and the stored timing."""
+    settings = scene.rovis
+    return {"markers": sorted((m.name, m.frame) for m in scene.timeline_markers),
+            "strips": sorted(s.name for s in sound_strips(scene)),
+            "timing": (settings.timing_json, settings.timing_text, settings.timing_frame, settings.audio_markers)}
+
+
+def test_align_refuses_a_linked_scene_before_any_change(api, tmp_path):
+    # A scene linked from a library file: Python may still write to it, but the markers, the
+    # voice and the timing would be lost on saving, and Blender cannot override a scene.
+    labels = tmp_path / "clip.srt"
+    labels.write_text("1\n00:00:01,000 --> 00:00:02,000\nBună ziua, copii.\n\n"
+                      "2\n00:00:03,000 --> 00:00:04,500\nAstăzi învățăm lupii.\n", encoding="utf-8")
+    bpy.ops.wm.read_homefile(use_empty=True)
+    scene = bpy.context.scene
+    scene.name, scene.render.fps, scene.rovis.text = "Stage", 24, TEXT
+    scene.rovis.audio_source, scene.rovis.labels_file = "LABELS", str(labels)
+    scene.timeline_markers.new("cue: door", frame=3)
+    library = str(tmp_path / "library.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=library)
+    bpy.ops.wm.read_homefile(use_empty=True)
+    head = api.add_head(name="RoVis Head", level=0)  # a local character, to animate in the linked scene
+    with bpy.data.libraries.load(library, link=True) as (source, linked):
+        linked.scenes = ["Stage"]
+    stage = linked.scenes[0]
+    assert stage.library is not None and stage.rovis.audio_source == "LABELS"
+    before = audio_state(stage)
+    with pytest.raises(ValueError, match=r"cannot align in scene 'Stage': it is linked from .*library\.blend"):
+        api.align_audio(stage, TEXT)
+    assert audio_state(stage) == before
+    with bpy.context.temp_override(scene=stage, active_object=head, object=head):
+        with pytest.raises(RuntimeError, match=r"linked from .*library\.blend"):  # reported by the operator
+            bpy.ops.rovis.align()
+        assert audio_state(stage) == before
+        with pytest.raises(RuntimeError, match=r"cannot animate in scene 'Stage': it is linked"):
+            bpy.ops.rovis.generate()  # Generate would align first, then key the frame range and the caption
+    assert audio_state(stage) == before and head.data.shape_keys.animation_data is None

@@ -1,6 +1,8 @@
 """Circular interpolation in Blender: the Interpolation option bakes the shape-key animation
 into a point cache that a Mesh Cache modifier plays, frame for frame what the core's arcs give
 (and not Blender's straight lines); Linear takes it away and leaves the user's modifiers."""
+import os
+
 import bpy
 import numpy as np
 import pytest
@@ -129,3 +131,101 @@ def test_a_failed_bake_leaves_no_half_made_modifier(api, addon, tmp_path, monkey
     with pytest.raises(RuntimeError, match="could not move"):
         api.bake_circular(head, str(tmp_path / "head.pc2"), 1, 5)
     assert "RoVis Circular" not in head.modifiers
+
+
+class DrawnLayout:
+    """A stand-in for a panel's layout that records its controls: ("prop", name), ("operator",
+    idname) and ("menu", idname, property, text) for an operator's dropdown."""
+
+    def __init__(self, calls):
+        self.calls = calls
+
+    def row(self, **_):
+        return self
+
+    column = box = row
+
+    def label(self, **_):
+        pass
+
+    def prop(self, data, name, **_):
+        self.calls.append(("prop", name))
+
+    def prop_search(self, data, name, *_, **__):
+        self.calls.append(("prop", name))
+
+    def operator(self, idname, **_):
+        self.calls.append(("operator", idname))
+        return type("Properties", (), {})()
+
+    def operator_menu_enum(self, idname, prop, text="", **_):
+        self.calls.append(("menu", idname, prop, text))
+
+
+def test_the_panels_interpolation_choice_goes_through_the_reporting_operator(api, addon):
+    bpy.ops.wm.read_homefile(use_empty=True)
+    head = api.add_head(name="RoVis Head", level=0)
+    bpy.context.view_layer.objects.active = head
+    ui = importlib_module(addon, "ui")
+    calls = []
+    ui.VIEW3D_PT_rovis.draw(type("Panel", (), {"layout": DrawnLayout(calls)})(), bpy.context)
+    assert ("menu", "rovis.interpolation", "interpolation", "Linear") in calls, calls
+    assert ("prop", "rovis_interpolation") not in calls, "a bare property's update cannot report a failed bake"
+
+
+def test_choosing_circular_that_cannot_bake_says_why_and_keeps_what_plays(api, tmp_path, capfd):
+    bpy.ops.wm.read_homefile(use_empty=True)
+    scene = bpy.context.scene
+    head = api.add_head(name="RoVis Head", level=0)
+    api.generate(head, "ma", density="frames", frame_start=1, blinks=False)
+    scene.frame_start, scene.frame_end = 1, 8
+    bpy.ops.wm.save_as_mainfile(filepath=str(tmp_path / "scene.blend"))
+    bpy.context.view_layer.objects.active = head
+    blocked = tmp_path / "rovis_cache"
+    blocked.write_text("a file where the cache folder goes")
+    with pytest.raises(RuntimeError, match="rovis_cache"):  # the operator's report: background mode raises it
+        bpy.ops.rovis.interpolation(interpolation="CIRCULAR")
+    assert head.rovis_interpolation == "LINEAR" and "RoVis Circular" not in head.modifiers
+    capfd.readouterr()
+    head.rovis_interpolation = "CIRCULAR"  # a script sets it: nothing to report to, so it is undone and said
+    assert head.rovis_interpolation == "LINEAR" and "RoVis Circular" not in head.modifiers
+    assert "rovis_cache" in capfd.readouterr().out
+
+    blocked.unlink()
+    assert bpy.ops.rovis.interpolation(interpolation="CIRCULAR") == {"FINISHED"}
+    assert head.rovis_interpolation == "CIRCULAR" and head.modifiers[0].name == "RoVis Circular"
+    cache = bpy.path.abspath(head.modifiers["RoVis Circular"].filepath)
+    baked = os.path.getsize(cache)
+    # Over 1 GiB: the dropdown asks first, and a script has nobody to ask. Refused, the bake
+    # that plays stays, and so does the setting.
+    scene.frame_end = 1_000_000
+    with pytest.raises(RuntimeError, match="GB"):
+        bpy.ops.rovis.interpolation(interpolation="CIRCULAR")
+    assert head.rovis_interpolation == "CIRCULAR" and "RoVis Circular" in head.modifiers
+    capfd.readouterr()
+    head.rovis_interpolation = "LINEAR"
+    head.rovis_interpolation = "CIRCULAR"
+    assert "GB" in capfd.readouterr().out
+    assert head.rovis_interpolation == "LINEAR" and "RoVis Circular" not in head.modifiers
+    assert os.path.getsize(cache) == baked, "the cache on disk is as it was"
+    scene.frame_end = 8
+    assert bpy.ops.rovis.interpolation(interpolation="CIRCULAR") == {"FINISHED"}
+    assert bpy.ops.rovis.interpolation(interpolation="LINEAR") == {"FINISHED"}
+    assert head.rovis_interpolation == "LINEAR" and "RoVis Circular" not in head.modifiers
+
+
+def test_a_bake_writes_through_a_link_and_keeps_the_caches_mode(api, tmp_path):
+    bpy.ops.wm.read_homefile(use_empty=True)
+    head = api.add_head(name="RoVis Head", level=0)
+    api.generate(head, "ma", density="frames", frame_start=1, blinks=False)
+    shared = tmp_path / "shared" / "head.pc2"  # a pipeline's cache folder, linked into the project
+    shared.parent.mkdir()
+    shared.write_bytes(b"old")
+    shared.chmod(0o640)
+    link = tmp_path / "head.pc2"
+    link.symlink_to(shared)
+    summary = api.bake_circular(head, str(link), 1, 5)
+    assert link.is_symlink() and os.path.samefile(link, shared), "the link stays"
+    assert shared.stat().st_size == summary["bytes"] == 32 + 5 * len(head.data.vertices) * 12
+    assert shared.stat().st_mode & 0o777 == 0o640 and os.listdir(shared.parent) == ["head.pc2"]
+    assert head.rovis_interpolation == "CIRCULAR", "the setting says what the object plays"

@@ -412,11 +412,15 @@ def test_a_linked_character_is_refused_not_reported_done(api, tmp_path):
         assert scene_state(scene) == before
     assert "RoVis Circular" not in head.modifiers and not (tmp_path / "ana.pc2").exists()
     bpy.context.view_layer.objects.active = head
+    # Timed to a voice, Generate would align first: the character is refused before a voice or a marker is added.
+    scene.rovis.audio_source, scene.rovis.text = "VOICE", "Bună ziua!"
     for operator in (bpy.ops.rovis.generate, bpy.ops.rovis.clear, bpy.ops.rovis.bake_circular, bpy.ops.rovis.mapping_fill,
-                     bpy.ops.rovis.emotion_masks):
+                     bpy.ops.rovis.emotion_masks, lambda: bpy.ops.rovis.interpolation(interpolation="CIRCULAR")):
         with pytest.raises(RuntimeError, match="linked"):
             operator()
-    assert scene_state(scene) == before
+    assert scene_state(scene) == before and scene.rovis.timing_json == ""
+    head.rovis_interpolation = "CIRCULAR"  # a script's choice cannot bake it either: undone
+    assert head.rovis_interpolation == "LINEAR" and "RoVis Circular" not in head.modifiers
 
 
 def test_a_users_track_and_action_named_like_rovis_survive(head, api):

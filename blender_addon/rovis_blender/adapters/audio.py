@@ -10,7 +10,7 @@ import bpy
 from .. import native
 from ..logic import audio as logic
 from ..logic import limits
-from . import preview, stage
+from . import character, preview, stage
 
 VOICE_STRIP = "RoVis voice"
 
@@ -90,7 +90,8 @@ def place_markers(scene, timing, frame_start, fps):
 
 def align(scene, text):
     """Align: works out the timing first; then stores it, adds the sound and the markers.
-    Returns a summary."""
+    Returns a summary. A scene linked from a library is refused before anything changes."""
+    character.require_editable([scene], "align in")
     settings = scene.rovis
     fps = scene_fps(scene)
     timing, frame_start, voice = compute_timing(scene, text)

@@ -51,25 +51,31 @@ def keyed_meshes(objects):
             and len(o.data.shape_keys.key_blocks) > 1]
 
 
-def _linked(obj):
-    """The first of `obj`, its data and its shape keys that comes from a library, or None. A
-    library override is local (library is None) and may be changed; a linked ID may not: Python
-    can still write to it, but the change is lost on saving and the report would lie."""
-    ids = [obj, obj.data]
-    if obj.type == "MESH":
-        ids.append(obj.data.shape_keys)
+def _linked(block):
+    """The first of `block` (an object: with its data and shape keys) that comes from a library,
+    or None. A library override is local (library is None) and may be changed; a linked ID may
+    not: Python can still write to it, but the change is lost on saving and the report would lie."""
+    ids = [block]
+    if isinstance(block, bpy.types.Object):
+        ids.append(block.data)
+        if block.type == "MESH":
+            ids.append(block.data.shape_keys)
     return next((i for i in ids if i is not None and i.library is not None), None)
 
 
-def require_editable(objects, doing):
-    """A ValueError naming the first of `objects` (with its data and shape keys) linked from a
-    library, before `doing` (e.g. "animate") changes anything."""
-    for obj in objects:
-        linked = _linked(obj)
-        if linked is not None:
-            what = "it" if linked == obj else f"its {'shape keys' if isinstance(linked, bpy.types.Key) else 'data'} '{linked.name}'"
-            raise ValueError(f"cannot {doing} '{obj.name}': {what} is linked from {linked.library.filepath} and cannot be "
-                             f"changed here; make a library override (Object > Library Override) or open that file")
+def require_editable(blocks, doing):
+    """A ValueError naming the first of `blocks` (objects, with their data and shape keys, or a
+    scene) linked from a library, before `doing` (e.g. "animate", "align in") changes anything."""
+    for block in blocks:
+        linked = _linked(block)
+        if linked is None:
+            continue
+        if isinstance(block, bpy.types.Scene):  # Blender cannot override a scene
+            raise ValueError(f"cannot {doing} scene '{block.name}': it is linked from {linked.library.filepath} and "
+                             f"cannot be changed here; open that file, or work in a scene of this file")
+        what = "it" if linked == block else f"its {'shape keys' if isinstance(linked, bpy.types.Key) else 'data'} '{linked.name}'"
+        raise ValueError(f"cannot {doing} '{block.name}': {what} is linked from {linked.library.filepath} and cannot be "
+                         f"changed here; make a library override (Object > Library Override) or open that file")
 
 
 def key_coordinates(block):

@@ -93,11 +93,8 @@ def bake_point_cache(obj, path=None, frame_start=None, frame_end=None, allow_lar
     path = cache_path(obj) if path is None else path
     absolute = os.path.abspath(bpy.path.abspath(path))
     os.makedirs(os.path.dirname(absolute), exist_ok=True)
-    # Written here in Python (point_cache.write_file). keys.write_pc2 wrote through a fixed
-    # "<path>.partial" then; it now uses rovis::write_file too, so this twin could go.
-    point_cache.write_pc2(absolute, len(obj.data.vertices), len(frames),
-                          lambda first, count: keys.bake(weights[first:first + count]),
-                          start_frame=float(frames[0]), sample_rate=1.0)  # whole, or not at all
+    # The core streams the frames through rovis::write_file (docs/limits.md): whole, or not at all.
+    keys.write_pc2(absolute, weights, start_frame=float(frames[0]), sample_rate=1.0)
     modifier = obj.modifiers.get(MODIFIER)
     made = modifier is None
     try:
@@ -115,6 +112,7 @@ def bake_point_cache(obj, path=None, frame_start=None, frame_end=None, allow_lar
         if made and modifier is not None:
             obj.modifiers.remove(modifier)
         raise
+    _show_setting(obj, "CIRCULAR")
     return {"path": absolute, "frames": len(frames), "vertices": len(obj.data.vertices), "keys": len(names),
             "bytes": os.path.getsize(absolute)}
 
@@ -131,10 +129,56 @@ def _move_first(obj, modifier):
 
 def unbake(obj):
     """Back to Blender's linear shape keys: RoVis's Mesh Cache modifier goes; the keys, their
-    animation and the user's modifiers stay."""
+    animation and the user's modifiers stay. A linked object is refused."""
     modifier = obj.modifiers.get(MODIFIER)
     if modifier is not None:
+        character.require_editable([obj], "unbake")
         obj.modifiers.remove(modifier)
+    _show_setting(obj, "LINEAR")
+
+
+# Object.rovis_interpolation says what the object plays: Circular while RoVis's bake is on it.
+# A bake or an unbake sets it to match; these objects' next update is that, not a request.
+_matching = set()
+
+
+def _show_setting(obj, value):
+    if getattr(obj, "rovis_interpolation", value) == value:
+        return
+    _matching.add(obj.as_pointer())
+    try:
+        obj.rovis_interpolation = value
+    finally:
+        _matching.discard(obj.as_pointer())
+
+
+def playing(obj):
+    """What `obj` plays: "CIRCULAR" with RoVis's bake on it, else "LINEAR"."""
+    return "CIRCULAR" if obj.modifiers.get(MODIFIER) is not None else "LINEAR"
+
+
+def set_interpolation(obj, value, allow_large=False):
+    """Linear unbakes, Circular bakes (bake_point_cache, into cache_path(obj)). On success the
+    setting says `value`; on failure nothing changed, the setting included, and the error is raised."""
+    if value == "LINEAR":
+        unbake(obj)
+        return None
+    if value != "CIRCULAR":
+        raise ValueError(f"interpolation is LINEAR or CIRCULAR, not {value!r}")
+    return bake_point_cache(obj, allow_large=allow_large)
+
+
+def interpolation_changed(obj):
+    """Object.rovis_interpolation's update: a script (or any other path than the panel's operator)
+    chose it. A property's update can neither report nor ask, so a choice that fails is undone
+    (the setting goes back to what the object plays) and the reason is printed to the console."""
+    if obj.as_pointer() in _matching:
+        return
+    try:
+        set_interpolation(obj, obj.rovis_interpolation)
+    except (ValueError, RuntimeError, OSError) as error:
+        _show_setting(obj, playing(obj))
+        print(f"RoVis: '{obj.name}' stays {playing(obj).title()}: {error}")
 
 
 def _frame_plans(name, frames):

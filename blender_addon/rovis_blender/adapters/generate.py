@@ -76,6 +76,16 @@ def check_settings(*, rate=1.0, syllables_per_second=0.0, model="paper", emotion
     return settings
 
 
+def require_editable(obj, scene=None):
+    """`obj`'s character (its objects, `obj` first) and the scene Generate keys it in, or a
+    ValueError when any of them is linked from a library (or a MappingError when the character
+    has no keys): the check Generate makes before it, or Align for it, changes anything."""
+    objects = character.character_objects(obj)
+    character.require_editable([scene or bpy.context.scene], "animate in")
+    character.require_editable([obj, *(o for o in objects if o.type == "ARMATURE"), *character_meshes(obj, objects)], "animate")
+    return objects
+
+
 def generate(obj, text, *, rate=1.0, syllables_per_second=0.0, model="paper", emotion_intensity=1.0, blinks=True, seed=1,
              fps=None, frame_start=None, density="bezier", tolerance=0.01, preset=None, on_missing="error",
              caption_mode="NONE", caption_display="OVERLAY", timing=None):
@@ -97,8 +107,7 @@ def generate(obj, text, *, rate=1.0, syllables_per_second=0.0, model="paper", em
     tracks = core.animate(text, rate=rate, syllables_per_second=syllables_per_second, model=model,
                           emotion_intensity=emotion_intensity, blinks=blinks, seed=seed, timing=timing)
     limits.check_end_frame(settings.frame_start + keyplan.frame_count(tracks.duration, settings.fps) - 1)
-    objects = character.character_objects(obj)  # gathered once: the scene is scanned for its armature's meshes
-    character.require_editable([obj, *(o for o in objects if o.type == "ARMATURE"), *character_meshes(obj, objects)], "animate")
+    objects = require_editable(obj, scene)  # gathered once: the scene is scanned for its armature's meshes
     chosen, rig, reason = choose_preset(obj, preset, tracks.channels, objects=objects)
     mapped = mapping.resolve(chosen, tracks.channels, rig, on_missing, active=keyplan.active_channels(tracks))
     if not any(c.startswith("viseme.") for c in mapped.targets):
