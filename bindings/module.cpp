@@ -20,6 +20,7 @@ PYBIND11_MODULE(_rovis, m) {
   ranges["longest_animation"] = limits::kLongestAnimation;
   ranges["most_frames"] = limits::kMostFrames;
   ranges["longest_word"] = limits::kLongestWord;
+  ranges["longest_text"] = limits::kLongestText;
   m.attr("limits") = ranges;
   rovis::bindings::declare_errors(m);
   rovis::bindings::declare_text(m);

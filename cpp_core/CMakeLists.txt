@@ -27,7 +27,7 @@ rovis_stage_library(coarticulation
           src/coarticulation/context_rules.cpp
   LINKS rovis::phonology)
 rovis_stage_library(tracks SOURCES src/tracks/track.cpp src/tracks/animation.cpp src/tracks/expressions.cpp
-  src/tracks/keys.cpp LINKS rovis::coarticulation)
+  src/tracks/keys.cpp src/tracks/passages.cpp LINKS rovis::coarticulation)
 rovis_stage_library(deform SOURCES src/deform/blendshape.cpp src/deform/mesh.cpp src/deform/head_geometry.cpp
   src/deform/articulation.cpp src/deform/emotion_mask.cpp
   src/deform/circular.cpp src/deform/circular_kernel.cpp
@@ -71,7 +71,7 @@ rovis_stage_library(speech SOURCES src/speech/sound.cpp src/speech/synthesis.cpp
   LINKS rovis::tracks PRIVATE_LINKS PkgConfig::ROVIS_AUDIO rovis_asr nlohmann_json::nlohmann_json)
 set_source_files_properties(src/speech/acoustic.cpp PROPERTIES
   COMPILE_DEFINITIONS "ROVIS_ACOUSTIC_MODEL_DIR=\"${ROVIS_ACOUSTIC_MODEL_DIR}\"")
-rovis_stage_library(io SOURCES src/io/json_export.cpp src/io/moho_export.cpp src/io/timing_export.cpp
+rovis_stage_library(io SOURCES src/io/json_export.cpp src/io/keys_document.cpp src/io/moho_export.cpp src/io/timing_export.cpp
   LINKS rovis::tracks rovis::phonology rovis::speech PRIVATE_LINKS nlohmann_json::nlohmann_json)
 
 if(ROVIS_BUILD_CLI)

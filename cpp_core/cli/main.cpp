@@ -13,6 +13,7 @@
 #include "rovis/core/limits.hpp"
 #include "rovis/core/version.hpp"
 #include "rovis/io/json_export.hpp"
+#include "rovis/io/keys_document.hpp"
 #include "rovis/io/moho_export.hpp"
 #include "rovis/phonology/phonemize.hpp"
 #include "rovis/speech/labels.hpp"
@@ -49,6 +50,18 @@ constexpr std::string_view kUsage =
     "  --version      print the RoVis version and exit\n";
 
 void print(std::FILE* to, std::string_view text) { std::fwrite(text.data(), 1, text.size(), to); }
+
+// Standard input, up to `most` bytes: an endless pipe is not read to the end of memory.
+std::string read_standard_input(std::size_t most) {
+  std::string text;
+  char buffer[1 << 16];
+  while (text.size() < most) {
+    const std::size_t got = std::fread(buffer, 1, std::min(sizeof buffer, most - text.size()), stdin);
+    if (got == 0) break;
+    text.append(buffer, got);
+  }
+  return text;
+}
 
 // One output line per input line. A line that cannot be read prints its error to stderr and an
 // empty result, so line numbers stay aligned; the exit code is 1 if any line failed.
@@ -121,15 +134,22 @@ int tracks_command(int argc, char** argv) {
   }
   if (format != "json" && format != "csv" && format != "moho") throw std::invalid_argument("--format is json, csv or moho");
   if (keys && format == "moho") throw std::invalid_argument("--format moho draws one mouth per frame: it takes --fps, not --keys");
-  if (!have_text) {
-    std::string line;
-    while (std::getline(std::cin, line)) text += line + '\n';
-  }
-  const rovis::Utterance u = rovis::phonemize(text);
+  if (!have_text) text = read_standard_input(rovis::limits::kLongestText + 1);  // one byte more: the reader names the limit
   rovis::AnimationSettings settings;
   settings.rate = rate;
   settings.model = rovis::parse_model(model);
   settings.syllables_per_second = syllables_per_second;
+  auto print_piece = [](std::string_view piece) { print(stdout, piece); };
+  if (keys && timing.empty() && settings.model == rovis::Model::Paper) {
+    // A passage at a time: memory stays that of one passage, whatever the text's length.
+    const rovis::KeysFormat keys_format = format == "json" ? rovis::KeysFormat::Json : rovis::KeysFormat::Csv;
+    rovis::KeysDocument document = rovis::keys_document(text, settings, tolerance, keys_format, fps);
+    text = std::string();  // its passages are done with
+    document.write(print_piece);
+    if (keys_format == rovis::KeysFormat::Json) print(stdout, "\n");
+    return 0;
+  }
+  const rovis::Utterance u = rovis::phonemize(text);
   rovis::Tracks t;
   if (timing.empty()) {
     t = rovis::animate(u, settings);

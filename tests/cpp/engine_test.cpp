@@ -126,11 +126,11 @@ TEST(Timing, SemivowelBeforeAFollowsThePapersRule) {
 
 TEST(Timing, RateScalesEveryDuration) {
   const Utterance u = phonemize("Bună ziua");
-  const auto normal = time_segments(u, {1.0});
-  const auto fast = time_segments(u, {2.0});
+  const auto normal = time_segments(u, {1.0, std::nullopt});
+  const auto fast = time_segments(u, {2.0, std::nullopt});
   EXPECT_NEAR(fast.back().lips.t4.count(), normal.back().lips.t4.count() / 2, 1e-9);
-  EXPECT_THROW(time_segments(u, {0.0}), Error);
-  EXPECT_THROW(time_segments(u, {-1.0}), Error);
+  EXPECT_THROW(time_segments(u, {0.0, std::nullopt}), Error);
+  EXPECT_THROW(time_segments(u, {-1.0, std::nullopt}), Error);
 }
 
 TEST(ContextRules, TongueIsNeverReduced) {

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iterator>
 #include <set>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "rovis/io/json_export.hpp"
+#include "rovis/io/keys_document.hpp"
 #include "rovis/io/moho_export.hpp"
 #include "rovis/io/timing_export.hpp"
 #include "rovis/speech/labels.hpp"
@@ -183,6 +185,134 @@ TEST(MohoMouths, EveryVisemeOfTheInventoryHasAPapagayoMouth) {
   EXPECT_EQ(moho_mouth("viseme.a"), "AI");
   EXPECT_EQ(moho_mouth("viseme.l"), "L");
   EXPECT_THROW(moho_mouth("tongue.rest"), Error);
+}
+
+// A long text is animated a passage at a time (passages.hpp, keys_document): what a user gets
+// must be the whole text's animation, so every cut is checked against the text animated whole.
+// The text has what crosses sentence ends: an emotion over two sentences (no cut inside it),
+// a question's brows and an exclamation's widening that relax after the pause, pause tags, a
+// number and an abbreviation spelled out, paragraph breaks, and a skipped symbol on a later
+// line whose position the diagnostics must keep.
+constexpr std::string_view kPassagesText =
+    "Bună ziua! Ce mai faci? <vesel> Azi e soare. Mergem la mare. <vesel> Am 23 de ani.\n"
+    "Copiii se joacă, dar mama îi cheamă.\n\nChiar acum? <pauză 0.5> Da. Ne vedem la ora 5, "
+    "etc. Croitorul coase o haină 😀 nouă! Fratele meu învață.\n<trist> Plouă. <trist> Gata.";
+
+nlohmann::json keys_document_json(std::string_view text, const AnimationSettings& settings, std::size_t passage_characters) {
+  return nlohmann::json::parse(keys_document(text, settings, 0.01, KeysFormat::Json, 24.0, passage_characters).str());
+}
+
+void expect_whole_text_animation(const AnimationSettings& settings) {
+  const std::vector<TextPassage> passages = split_into_passages(kPassagesText, 1);
+  ASSERT_GE(passages.size(), 8u) << "a cut at nearly every sentence end";
+  for (std::size_t k = 0; k + 1 < passages.size(); ++k) EXPECT_EQ(passages[k].byte_end, passages[k + 1].byte_begin);
+  EXPECT_EQ(passages.back().byte_end, kPassagesText.size());
+
+  const Utterance u = phonemize(kPassagesText);
+  const Tracks whole = animate(u, settings);
+  const nlohmann::json doc = keys_document_json(kPassagesText, settings, 1);
+  EXPECT_NEAR(doc["duration"].get<double>(), whole.duration.count(), 1e-9);
+
+  const auto& words = doc["timeline"]["words"];
+  ASSERT_EQ(words.size(), whole.words.size());
+  for (std::size_t w = 0; w < words.size(); ++w) {
+    EXPECT_EQ(words[w]["text"], whole.words[w].text);
+    EXPECT_NEAR(words[w]["start"].get<double>(), whole.words[w].start.count(), 1e-9) << whole.words[w].text;
+    EXPECT_NEAR(words[w]["end"].get<double>(), whole.words[w].end.count(), 1e-9) << whole.words[w].text;
+    EXPECT_EQ(words[w]["span"][0], whole.words[w].span.begin);
+  }
+  const auto& phonemes = doc["timeline"]["phonemes"];
+  ASSERT_EQ(phonemes.size(), whole.phonemes.size());
+  for (std::size_t p = 0; p < phonemes.size(); ++p) {
+    const Phoneme& ph = u.phonemes[whole.phonemes[p].phoneme];
+    EXPECT_NEAR(phonemes[p]["start"].get<double>(), whole.phonemes[p].start.count(), 1e-9);
+    EXPECT_EQ(phonemes[p]["span"][0], ph.source.begin);
+    if (ph.phoneme_class != PhonemeClass::Pause) {
+      EXPECT_EQ(phonemes[p]["word"], ph.word);
+    }
+  }
+  const auto& syllables = doc["timeline"]["syllables"];
+  ASSERT_EQ(syllables.size(), whole.syllables.size());
+  for (std::size_t s = 0; s < syllables.size(); ++s) EXPECT_EQ(syllables[s]["word"], whole.syllables[s].word);
+  ASSERT_EQ(doc["diagnostics"].size(), whole.diagnostics.size());
+  ASSERT_FALSE(whole.diagnostics.empty());
+  EXPECT_EQ(doc["diagnostics"][0]["line"], whole.diagnostics[0].where.line);
+  EXPECT_EQ(doc["diagnostics"][0]["column"], whole.diagnostics[0].where.column);
+
+  // Each channel's keys, read back, stay within the tolerance of the whole text's curve at 1 kHz,
+  // and run forwards in time: no doubled key where two passages meet.
+  const auto& channels = doc["channels"];
+  ASSERT_EQ(channels.size(), whole.channels.size());
+  std::vector<std::vector<Key>> keys(channels.size());
+  for (std::size_t c = 0; c < channels.size(); ++c) {
+    EXPECT_EQ(channels[c]["name"], whole.channels[c].name);
+    for (const auto& k : channels[c]["keys"])
+      keys[c].push_back({k["time"].get<double>(), k["value"].get<double>(), k["left"][0].get<double>(), k["left"][1].get<double>(),
+                         k["right"][0].get<double>(), k["right"][1].get<double>()});
+    for (std::size_t k = 1; k < keys[c].size(); ++k) EXPECT_LT(keys[c][k - 1].time, keys[c][k].time) << whole.channels[c].name;
+  }
+  double worst = 0.0;
+  std::string worst_channel;
+  for (double t = 0.0; t <= whole.duration.count(); t += 0.001) {
+    const std::vector<float> truth = whole.weights_at(Seconds{t});
+    for (std::size_t c = 0; c < keys.size(); ++c)
+      if (const double error = std::abs(evaluate_keys(keys[c], t) - truth[c]); error > worst) worst = error, worst_channel = whole.channels[c].name;
+  }
+  EXPECT_LE(worst, 0.0101) << worst_channel;
+}
+
+TEST(Passages, ALongTextAnimatedAPassageAtATimeIsTheWholeTextsAnimation) { expect_whole_text_animation({}); }
+
+TEST(Passages, ThePaceAskedForIsTheWholeTextsPace) {
+  AnimationSettings settings;
+  settings.syllables_per_second = 7.0;
+  expect_whole_text_animation(settings);
+}
+
+TEST(Passages, OnePassageWritesWhatTheInMemoryExportWrites) {
+  const Utterance u = phonemize(kPassagesText);
+  const Tracks t = animate(u);
+  EXPECT_EQ(keys_document(kPassagesText, {}, 0.01, KeysFormat::Json, 24.0, 1u << 30).str(), animation_keys_to_json(t, u, fit_keys(t), 24.0));
+  EXPECT_EQ(keys_document(kPassagesText, {}, 0.01, KeysFormat::Csv, 24.0, 1u << 30).str(), animation_keys_to_csv(t, fit_keys(t), 24.0));
+}
+
+// The cuts are found reading the markup a window of lines at a time: small windows must find
+// the same passages (an emotion open over several lines is never cut), and an error in a later
+// window is named at its place in the whole text.
+TEST(Passages, SmallWindowsOfLinesCutWhereTheWholeTextWould) {
+  const std::string text = std::string(kPassagesText) + "\n<vesel> Unu.\nDoi.\nTrei. <vesel>\nPatru.\n";
+  const std::vector<TextPassage> whole = split_into_passages(text, 1, 1u << 30), windowed = split_into_passages(text, 1, 16);
+  ASSERT_EQ(windowed.size(), whole.size());
+  for (std::size_t k = 0; k < whole.size(); ++k) {
+    EXPECT_EQ(windowed[k].byte_begin, whole[k].byte_begin);
+    EXPECT_EQ(windowed[k].char_begin, whole[k].char_begin);
+    EXPECT_EQ(windowed[k].origin.line, whole[k].origin.line);
+    EXPECT_EQ(windowed[k].origin.column, whole[k].origin.column);
+  }
+  const std::size_t emotion = text.find("<vesel> Unu."), emotion_end = text.find("Patru.");
+  for (const TextPassage& p : windowed) EXPECT_FALSE(p.byte_begin > emotion && p.byte_begin < emotion_end) << "cut inside an open emotion";
+  try {
+    split_into_passages("Unu.\nDoi.\nTrei.\nAzi <nutag> plouă.\n", 1, 4);
+    FAIL() << "an unknown tag is an error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().line, 4u);
+    EXPECT_EQ(e.where().column, 5u);
+  }
+  EXPECT_THROW(split_into_passages("Unu.\n<vesel> Doi.\nTrei.\n", 1, 4), InputError) << "an emotion never closed";
+}
+
+TEST(Passages, ErrorsNameTheirPlaceInTheWholeText) {
+  try {
+    keys_document("Bună ziua. Ce faci?\nAzi <nutag> plouă.", {}, 0.01, KeysFormat::Json, 24.0, 1);
+    FAIL() << "an unknown tag is an error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().line, 2u);
+    EXPECT_EQ(e.where().column, 5u);
+  }
+  AnimationSettings cohen_massaro;
+  cohen_massaro.model = Model::CohenMassaro;
+  EXPECT_THROW(PassageAnimator{cohen_massaro}, Error) << "its dominances reach across every pause";
+  EXPECT_THROW(keys_document("mama", {}, 1e-300, KeysFormat::Json, 24.0), Error);
 }
 
 }  // namespace

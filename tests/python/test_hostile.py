@@ -112,3 +112,31 @@ def test_a_megabyte_word_is_refused_at_once_with_a_short_message():
     assert done.returncode == 1
     assert "a word of 1000000 letters; at most 200" in done.stderr
     assert len(done.stderr) < 400
+
+
+def test_text_past_16_mib_is_refused_where_the_limit_falls_and_nothing_is_written():
+    """No limit was set on the text as a whole: a runaway pipe was read to the end of memory.
+    The reader stops one byte past the limit and names the line it reached."""
+    line = "Mama are mere.\n"  # 15 bytes
+    lines = (rovis_limits()["longest_text"] // len(line)) + 1000
+    done = run("tracks", "--keys", stdin=line * lines)
+    assert done.returncode == 1, done.stderr[-400:]
+    limit_line = rovis_limits()["longest_text"] // len(line) + 1
+    assert f"{limit_line}:" in done.stderr
+    assert "at most that much is read at once" in done.stderr
+    assert len(done.stderr) < 600
+    assert done.stdout == ""
+
+
+def test_the_library_refuses_an_oversized_text_before_reading_it():
+    import rovis
+
+    text = "a " * (rovis.limits["longest_text"] // 2 + 1)
+    with pytest.raises(rovis.InputError, match="16 MiB"):
+        rovis.phonemize(text)
+
+
+def rovis_limits():
+    import rovis
+
+    return rovis.limits

@@ -100,6 +100,8 @@ double TimingTable::rule(std::string_view name) const {
   return found->second;
 }
 
+TimingState state_after_pause(const Segment& pause) { return {pause.lips.t3, pause.lips.t4}; }
+
 std::vector<Segment> time_segments(const Utterance& u, const TimingSettings& settings, const Inventory& inventory,
                                    const TimingTable& table) {
   if (!(settings.rate > 0.0)) throw Error("the speech rate must be a positive factor (1 is the default)");
@@ -117,6 +119,7 @@ std::vector<Segment> time_segments(const Utterance& u, const TimingSettings& set
   std::vector<Segment> segments;
   segments.reserve(u.phonemes.size());
   Seconds last1 = table.start_last1 * scale, last2 = table.start_last2 * scale;
+  if (settings.start) last1 = settings.start->last1, last2 = settings.start->last2;
   for (std::uint32_t i = 0; i < u.phonemes.size(); ++i) {
     const Phoneme& p = u.phonemes[i];
     Segment s;
@@ -130,8 +133,8 @@ std::vector<Segment> time_segments(const Utterance& u, const TimingSettings& set
       s.lips = {last1, std::max(last1, last2), {}, {}, 1.0, 1.0, 1.0};
       s.lips.t3 = s.lips.t2 + Seconds{p.pause_seconds * scale};
       s.lips.t4 = s.lips.t3 + pause_release;
-      last1 = s.lips.t3;
-      last2 = s.lips.t4;
+      const TimingState after = state_after_pause(s);
+      last1 = after.last1, last2 = after.last2;
       segments.push_back(s);
       continue;
     }

@@ -49,10 +49,12 @@ std::string format_input_error(const TextPosition& where, const std::string& rea
 }
 }  // namespace
 
-TextPosition locate(std::string_view text, std::size_t byte_offset) {
-  TextPosition p;
+TextPosition locate(std::string_view text, std::size_t byte_offset) { return locate(text, byte_offset, TextPosition{}); }
+
+TextPosition locate(std::string_view text, std::size_t byte_offset, TextPosition from) {
+  TextPosition p = from;
   p.byte = std::min(byte_offset, text.size());
-  for (std::size_t i = 0; i < p.byte; ++i) {
+  for (std::size_t i = std::min(from.byte, p.byte); i < p.byte; ++i) {
     if (text[i] == '\n') {
       ++p.line;
       p.column = 1;

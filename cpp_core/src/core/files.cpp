@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <random>
@@ -106,6 +107,59 @@ void write_all(int descriptor, const void* data, std::size_t size, const fs::pat
 
 void write_file(const fs::path& path, const std::string& content) {
   write_file(path, [&](int fd) { write_all(fd, content.data(), content.size(), path); });
+}
+
+Spill::~Spill() {
+  if (file_ != nullptr) std::fclose(file_);
+}
+
+Spill::Spill(Spill&& other) noexcept
+    : memory_limit_(other.memory_limit_), buffer_(std::move(other.buffer_)), file_(other.file_), size_(other.size_) {
+  other.file_ = nullptr;
+  other.size_ = 0;
+}
+
+void Spill::append(const void* data, std::size_t size) {
+  size_ += size;
+  buffer_.append(static_cast<const char*>(data), size);
+  if (buffer_.size() < memory_limit_) return;
+  if (file_ == nullptr) {
+    std::error_code error;
+    const fs::path folder = fs::temp_directory_path(error);
+    if (error) throw Error("no temporary folder for a long document: " + error.message());
+    std::string name = (folder / "rovis-spill-XXXXXX").string();
+    const int fd = ::mkstemp(name.data());  // O_EXCL with an unpredictable name
+    if (fd < 0) throw Error("cannot make a temporary file in " + folder.string() + ": " + reason());
+    ::unlink(name.c_str());  // unnamed from now on: nothing is left behind
+    file_ = ::fdopen(fd, "w+b");
+    if (file_ == nullptr) {
+      ::close(fd);
+      throw Error("cannot open a temporary file in " + folder.string() + ": " + reason());
+    }
+  }
+  if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size())
+    throw Error("cannot write a temporary file (is the temporary folder full?): " + reason());
+  buffer_.clear();
+}
+
+void Spill::read(const std::function<void(const char*, std::size_t)>& sink, std::size_t unit) const {
+  if (file_ != nullptr) {
+    if (std::fflush(file_) != 0 || std::fseek(file_, 0, SEEK_SET) != 0) throw Error("cannot read a temporary file back: " + reason());
+    std::string piece(unit * ((1u << 20) / unit + 1), '\0');
+    std::size_t held = 0;  // bytes of a unit cut by the end of a read
+    for (;;) {
+      const std::size_t got = std::fread(piece.data() + held, 1, piece.size() - held, file_);
+      held += got;
+      const std::size_t whole = held - held % unit;
+      if (whole > 0) sink(piece.data(), whole);
+      std::copy(piece.begin() + static_cast<std::ptrdiff_t>(whole), piece.begin() + static_cast<std::ptrdiff_t>(held), piece.begin());
+      held -= whole;
+      if (got == 0) break;
+    }
+    if (std::ferror(file_) != 0) throw Error("cannot read a temporary file back: " + reason());
+    std::fseek(file_, 0, SEEK_END);
+  }
+  if (!buffer_.empty()) sink(buffer_.data(), buffer_.size());
 }
 
 }  // namespace rovis

@@ -67,6 +67,14 @@ std::size_t sampled_frame_count(double fps, double seconds) {
   return static_cast<std::size_t>(frames);
 }
 
+void check_text_size(std::string_view utf8) {
+  if (utf8.size() <= limits::kLongestText) return;
+  std::size_t byte = limits::kLongestText;
+  while (byte > 0 && (static_cast<unsigned char>(utf8[byte]) & 0xC0) == 0x80) --byte;  // a character's first byte
+  throw InputError(utf8, byte, "the text goes on past " + std::to_string(limits::kLongestText) +
+                                   " bytes (16 MiB, more than a day of speech); at most that much is read at once");
+}
+
 long long parse_whole(std::string_view text, std::string_view what, long long lowest, long long highest) {
   long long value = 0;
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);

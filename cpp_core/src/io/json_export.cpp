@@ -1,4 +1,5 @@
 #include "rovis/io/json_export.hpp"
+#include "rovis/io/keys_document.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -105,15 +106,14 @@ std::string animation_document(const Tracks& t, const Utterance& u, double fps, 
   return doc.dump();
 }
 
-// "# rovis.tracks 1, fps 24": readers skip lines that start with '#'.
-std::string csv_version_line(double fps) {
+}  // namespace
+
+std::string tracks_csv_version_line(double fps) {
   char line[64];
   std::snprintf(line, sizeof line, "# %.*s %d, fps %g\n", static_cast<int>(kTracksFormat.size()), kTracksFormat.data(),
                 kTracksVersion, fps);
   return line;
 }
-
-}  // namespace
 
 std::string animation_to_json(const Tracks& t, const Utterance& u, const SampledTracks& s) {
   using nlohmann::ordered_json;
@@ -127,19 +127,13 @@ std::string animation_to_json(const Tracks& t, const Utterance& u, const Sampled
 }
 
 std::string animation_keys_to_json(const Tracks& t, const Utterance& u, const KeySet& keys, double fps) {
-  using nlohmann::ordered_json;
-  ordered_json channels = ordered_json::array();
-  for (const auto& ck : keys.channels) {
-    auto list = ordered_json::array();
-    for (const Key& k : ck.keys)
-      list.push_back({{"time", k.time}, {"value", k.value}, {"left", {k.left_time, k.left_value}}, {"right", {k.right_time, k.right_value}}});
-    channels.push_back({{"name", t.channels[ck.channel].name}, {"group", t.channels[ck.channel].group}, {"keys", std::move(list)}});
-  }
-  return animation_document(t, u, fps, std::move(channels));
+  KeysDocument document(KeysFormat::Json, fps);
+  document.add(t, u, keys);
+  return document.str();
 }
 
 std::string animation_to_csv(const SampledTracks& s) {
-  std::string out = csv_version_line(s.fps);
+  std::string out = tracks_csv_version_line(s.fps);
   out.append("time");
   for (const auto& c : s.channels) out.append(1, ',').append(c);
   out.append(1, '\n');
@@ -157,20 +151,9 @@ std::string animation_to_csv(const SampledTracks& s) {
 }
 
 std::string animation_keys_to_csv(const Tracks& t, const KeySet& keys, double fps) {
-  std::string out = csv_version_line(fps);
-  out.append("channel,time,value,left_time,left_value,right_time,right_value\n");
-  char number[32];
-  for (const auto& ck : keys.channels)
-    for (const Key& k : ck.keys) {
-      out.append(t.channels[ck.channel].name);
-      for (const double x : {k.time, k.value, k.left_time, k.left_value, k.right_time, k.right_value}) {
-        // Ten digits: the handles keep the fit's precision, far below the 0.01 tolerance.
-        std::snprintf(number, sizeof number, ",%.10g", x);
-        out.append(number);
-      }
-      out.append(1, '\n');
-    }
-  return out;
+  KeysDocument document(KeysFormat::Csv, fps);
+  document.add(t, Utterance{}, keys);  // CSV has no timeline: the utterance is not read
+  return document.str();
 }
 
 }  // namespace rovis

@@ -183,8 +183,9 @@ class ScriptParser {
     script_.tokens.reserve(units_.size() / 4 + 4);
   }
 
-  Script parse() {
+  Script parse(TextEnd end) {
     while (at_ < units_.size()) step();
+    if (end == TextEnd::Continues) return std::move(script_);
     for (std::size_t e = 0; e < kEmotionCount; ++e)
       if (open_[e]) fail(open_at_[e], "tag <" + t_.canonical[e] + "> is never closed; close it with <" + t_.canonical[e] + "> or </" + t_.canonical[e] + ">");
     const bool has_words = std::any_of(script_.tokens.begin(), script_.tokens.end(),
@@ -575,6 +576,6 @@ std::string_view to_string(TokenKind k) noexcept {
   return "word";
 }
 
-Script parse_script(const NormalizedText& text) { return ScriptParser(text).parse(); }
+Script parse_script(const NormalizedText& text, TextEnd end) { return ScriptParser(text).parse(end); }
 
 }  // namespace rovis

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "rovis/core/error.hpp"
+#include "rovis/core/limits.hpp"
 
 namespace rovis {
 namespace {
@@ -93,6 +94,7 @@ std::string NormalizedText::utf8() const {
 }
 
 NormalizedText normalize_text(std::string_view utf8) {
+  check_text_size(utf8);
   NormalizedText result{std::string(utf8), {}};
   const auto chars = decode_utf8(utf8);
   result.units.reserve(chars.size());

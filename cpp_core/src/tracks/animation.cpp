@@ -41,23 +41,40 @@ void require_within_a_day(Seconds end) {
                 show_number(limits::kLongestAnimation / 3600.0) + " (check its pauses and times)");
 }
 
-std::vector<Segment> engine_segments(const Utterance& u, const AnimationSettings& settings) {
-  const Inventory& inventory = Inventory::romanian();
-  double rate = checked(settings.rate, limits::kRate, "the speech rate");
+}  // namespace
+
+std::vector<Segment> time_pace(const Utterance& u, Pace& pace) {
+  std::vector<Segment> probe = time_segments(u, TimingSettings{1.0, pace.state});
+  for (const Word& w : u.words)
+    if (w.phonemes_end > w.phonemes_begin)
+      pace.speaking_seconds += (probe[w.phonemes_end - 1].lips.t3 - probe[w.phonemes_begin].lips.t1).count();
+  pace.syllables += u.syllables.size();
+  if (!probe.empty() && probe.back().pause) pace.state = state_after_pause(probe.back());
+  return probe;
+}
+
+double speech_rate(const AnimationSettings& settings, const Pace& pace) {
+  const double rate = checked(settings.rate, limits::kRate, "the speech rate");
   checked(settings.syllables_per_second, limits::kSyllablesPerSecond, "syllables per second");
-  if (settings.syllables_per_second > 0.0) {
-    // Measure the pace within words at rate 1, then scale to the asked one.
-    const auto probe = time_segments(u, TimingSettings{1.0}, inventory);
-    double speaking = 0.0;
-    for (const Word& w : u.words)
-      if (w.phonemes_end > w.phonemes_begin)
-        speaking += (probe[w.phonemes_end - 1].lips.t3 - probe[w.phonemes_begin].lips.t1).count();
-    if (speaking > 0.0) rate = settings.syllables_per_second / (static_cast<double>(u.syllables.size()) / speaking);
-  }
-  std::vector<Segment> segments = time_segments(u, TimingSettings{rate}, inventory);
+  if (settings.syllables_per_second > 0.0 && pace.speaking_seconds > 0.0)
+    return settings.syllables_per_second / (static_cast<double>(pace.syllables) / pace.speaking_seconds);
+  return rate;
+}
+
+std::vector<Segment> engine_segments(const Utterance& u, const AnimationSettings& settings, double rate, std::optional<TimingState> start) {
+  std::vector<Segment> segments = time_segments(u, TimingSettings{rate, start});
   if (settings.model == Model::Paper) apply_context_rules(segments, u);
   require_within_a_day(segments.empty() ? Seconds{0.0} : segments.back().lips.t4);
   return segments;
+}
+
+namespace {
+// The whole utterance at the asked rate, or at the rate that gives the asked pace: the pace
+// within words measured at rate 1, then scaled.
+std::vector<Segment> engine_segments(const Utterance& u, const AnimationSettings& settings) {
+  Pace pace;
+  if (settings.syllables_per_second > 0.0) time_pace(u, pace);
+  return engine_segments(u, settings, speech_rate(settings, pace), std::nullopt);
 }
 }  // namespace
 

@@ -1,7 +1,6 @@
 #include "rovis/tracks/expressions.hpp"
 
 #include <algorithm>
-#include <random>
 
 #include "rovis/core/error.hpp"
 #include "rovis/core/tsv.hpp"
@@ -62,16 +61,29 @@ struct TokenClock {
 
 }  // namespace
 
-std::vector<Seconds> blink_starts(Seconds duration, std::uint64_t seed, double gap_min, double gap_max) {
+BlinkTimes::BlinkTimes(std::uint64_t seed, double gap_min, double gap_max) : generator_(seed), gap_min_(gap_min), gap_max_(gap_max) {
   if (!(gap_min > 0.0) || gap_max < gap_min) throw Error("blink gaps need 0 < min <= max");
-  std::mt19937_64 generator(seed);
-  auto uniform = [&] {  // [0, 1) from the top 53 bits: the same on every platform
-    return static_cast<double>(generator() >> 11) * 0x1.0p-53;
-  };
+  next_ = gap();
+}
+
+double BlinkTimes::gap() {
+  // [0, 1) from the top 53 bits: the same on every platform
+  return gap_min_ + (gap_max_ - gap_min_) * (static_cast<double>(generator_() >> 11) * 0x1.0p-53);
+}
+
+std::vector<Seconds> blink_starts(Seconds duration, std::uint64_t seed, double gap_min, double gap_max) {
   std::vector<Seconds> starts;
-  for (double t = gap_min + (gap_max - gap_min) * uniform(); t < duration.count(); t += gap_min + (gap_max - gap_min) * uniform())
-    starts.push_back(Seconds{t});
+  for (BlinkTimes times(seed, gap_min, gap_max); times.next() < duration; times.advance()) starts.push_back(times.next());
   return starts;
+}
+
+Occurrence blink_occurrence(Seconds start, const TimingTable& table) {
+  const Seconds close{table.rule("blink_close")}, length{table.rule("blink_duration")};
+  return {start, start + close, start + close, start + length, 1.0, 1.0, 1.0};
+}
+
+BlinkTimes blink_times(const ExpressionSettings& settings, const TimingTable& table) {
+  return BlinkTimes(settings.blink_seed, table.rule("blink_gap_min"), table.rule("blink_gap_max"));
 }
 
 std::vector<ExpressionTrack> expression_tracks(const Utterance& u, const std::vector<std::pair<Seconds, Seconds>>& phoneme_times,
@@ -111,10 +123,9 @@ std::vector<ExpressionTrack> expression_tracks(const Utterance& u, const std::ve
 
   // Blinks over the whole animation.
   if (settings.blinks) {
-    const double length = table.rule("blink_duration"), close = table.rule("blink_close");
     auto& blink = find(tracks, "eyes.blink");
-    for (Seconds s : blink_starts(duration, settings.blink_seed, table.rule("blink_gap_min"), table.rule("blink_gap_max")))
-      blink.occurrences.push_back({s, s + Seconds{close}, s + Seconds{close}, s + Seconds{length}, 1.0, 1.0, 1.0});
+    for (BlinkTimes times = blink_times(settings, table); times.next() < duration; times.advance())
+      blink.occurrences.push_back(blink_occurrence(times.next(), table));
   }
   return tracks;
 }

@@ -336,10 +336,11 @@ std::vector<Key> fit_samples(double rate, std::span<const float> values, double 
   return keys;
 }
 
-KeySet fit_keys(const Tracks& tracks, double tolerance) {
+KeySet fit_keys(const Tracks& tracks, double tolerance, KeyRange range) {
   // Below a float's resolution of a weight more keys change nothing, and the fit would subdivide
   // without end (limits.hpp).
   checked(tolerance, limits::kTolerance, "the key tolerance");
+  if (!(range.from < range.to)) throw Error("the keys' time range is empty");
   KeySet out;
   out.check_rate = kCheckRate;
   RampCache ramps(tolerance);
@@ -404,8 +405,21 @@ KeySet fit_keys(const Tracks& tracks, double tolerance) {
         if (cohen_massaro) knots.insert(knots.end(), {0.0, tracks.duration.count()});
         std::sort(knots.begin(), knots.end());
         knots.erase(std::unique(knots.begin(), knots.end()), knots.end());
+        // Only the range's part of the window: cut where it crosses either end.
+        if (knots.back() <= range.from || knots.front() >= range.to) continue;
+        const bool cut_before = knots.front() < range.from, cut_after = knots.back() > range.to;
+        std::erase_if(knots, [&](double t) { return t < range.from || t > range.to; });
+        if (cut_before && (knots.empty() || knots.front() > range.from)) knots.insert(knots.begin(), range.from);
+        if (cut_after && knots.back() < range.to) knots.push_back(range.to);
 
-        const double start_value = cohen_massaro ? curve(knots.front()).value : 0.0;
+        GroupIndex::Cursor cursor = members.cursor(knots.front());
+        double start_value = 0.0;
+        if (cohen_massaro) {
+          start_value = curve(knots.front()).value;
+        } else if (cut_before) {  // the curve where an earlier passage's keys end
+          members.overlapping(cursor, knots[0], knots[1], nearby);
+          start_value = curve(knots.front()).value;
+        }
         if (keys.empty() || keys.back().time < knots.front()) {
           Key rest{knots.front(), start_value};
           if (!keys.empty()) set_flat_handles(keys.back(), rest);  // resting at 0 since the last window
@@ -415,7 +429,6 @@ KeySet fit_keys(const Tracks& tracks, double tolerance) {
 
         // Between the knots of its own occurrences a span is either a plain piece of one of them,
         // whose keys come from the ramp cache, or bent by an overlap or by eq. 5 and fitted.
-        GroupIndex::Cursor cursor = members.cursor(knots.front());
         for (std::size_t k = 0; k + 1 < knots.size(); ++k) {
           const double a = knots[k], b = knots[k + 1];
           const Occurrence* own = nullptr;

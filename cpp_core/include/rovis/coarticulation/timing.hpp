@@ -4,6 +4,7 @@
 // rules (context_rules.hpp) then adjust the segments before they become tracks.
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -64,9 +65,20 @@ struct Segment {
   Occurrence palatal_knots;
 };
 
+// Where the recurrence stands before a phoneme: the earliest its occurrence may start and reach
+// its hold. After a pause both depend only on when the pause's hold ends, which is what lets a
+// long text be timed a passage at a time (passages.hpp).
+struct TimingState {
+  Seconds last1{0.0}, last2{0.0};
+};
+
 struct TimingSettings {
   double rate = 1.0;  // speech rate: 2 speaks twice as fast
+  std::optional<TimingState> start;  // none: the table's start of an utterance
 };
+
+// The state the recurrence leaves after a pause segment.
+TimingState state_after_pause(const Segment& pause);
 
 // The recurrence over every phoneme. Throws rovis::Error for a rate <= 0 or a phoneme the
 // inventory does not know.

@@ -18,6 +18,8 @@ struct TextPosition {
 
 // Where `byte_offset` falls in `text` (offsets past the end clamp to the end).
 TextPosition locate(std::string_view text, std::size_t byte_offset);
+// The same, counting on from `from`, an earlier place in `text` (for many places in order).
+TextPosition locate(std::string_view text, std::size_t byte_offset, TextPosition from);
 
 // The line that holds `byte_offset` (about 80 characters of it round the column, made printable),
 // and a caret under its column:

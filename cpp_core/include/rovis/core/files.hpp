@@ -6,9 +6,11 @@
 // is replaced, and the link stays. A destination that is not a regular file (a FIFO, a device,
 // /dev/stdout) is written directly, with no rename; "-" is standard output.
 #include <cstddef>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <string_view>
 
 namespace rovis {
 
@@ -20,5 +22,31 @@ void write_file(const std::filesystem::path& path, const std::string& content);
 // All `size` bytes to `descriptor` (a short write or EINTR goes on); throws rovis::Error naming
 // `path` for a writer of write_file.
 void write_all(int descriptor, const void* data, std::size_t size, const std::filesystem::path& path);
+
+// Bytes that wait for the end of a long document (a channel's keys while later passages are
+// fitted): in memory up to `memory_limit`, then in an unnamed temporary file in the temporary
+// folder (TMPDIR), which the system deletes when it is closed, whatever happens.
+class Spill {
+ public:
+  explicit Spill(std::size_t memory_limit = 256 * 1024) : memory_limit_(memory_limit) {}
+  ~Spill();
+  Spill(Spill&& other) noexcept;
+  Spill& operator=(Spill&&) = delete;
+  Spill(const Spill&) = delete;
+  Spill& operator=(const Spill&) = delete;
+
+  void append(const void* data, std::size_t size);
+  void append(std::string_view text) { append(text.data(), text.size()); }
+  std::size_t size() const { return size_; }
+  // Everything appended, in order, in pieces whose sizes are multiples of `unit` (a record's
+  // size, when whole records were appended). Throws rovis::Error when the temporary file cannot be read back.
+  void read(const std::function<void(const char* data, std::size_t size)>& sink, std::size_t unit = 1) const;
+
+ private:
+  std::size_t memory_limit_;
+  std::string buffer_;
+  std::FILE* file_ = nullptr;
+  std::size_t size_ = 0;
+};
 
 }  // namespace rovis

@@ -23,6 +23,9 @@ inline constexpr double kLongestAnimation = 24.0 * 3600.0;  // seconds: a day of
 inline constexpr Range kTime{0.0, kLongestAnimation};       // a label's or a cue's time, seconds
 inline constexpr std::size_t kMostFrames = 2'000'000;       // sampled at once: 23 hours at 24 fps
 inline constexpr std::size_t kLongestWord = 200;             // letters; Romanian's longest words have about 30
+// Bytes of UTF-8 text read as one: 1 MB of prose is 19 hours of speech, so more than this could
+// not be spoken in kLongestAnimation even at the fastest rate. It bounds the reading's memory.
+inline constexpr std::size_t kLongestText = 16u << 20;
 }  // namespace limits
 
 // `value` if it is finite and within `range`; else throws rovis::Error naming `what`:
@@ -41,6 +44,10 @@ long long parse_whole(std::string_view text, std::string_view what, long long lo
 // within kFps, seconds finite, from 0 to kLongestAnimation, and at most kMostFrames frames.
 // Throws rovis::Error.
 std::size_t sampled_frame_count(double fps, double seconds);
+
+// Throws rovis::InputError, placed at the first byte past the limit, if `utf8` is longer than
+// kLongestText.
+void check_text_size(std::string_view utf8);
 
 // A number for a message: "1e+19", "0.5", "24".
 std::string show_number(double value);

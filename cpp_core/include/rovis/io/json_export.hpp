@@ -28,10 +28,14 @@ std::string utterance_to_json(const Utterance& u);
 inline constexpr std::string_view kTracksFormat = "rovis.tracks";
 inline constexpr int kTracksVersion = 1;
 
+// "# rovis.tracks 1, fps 24\n": the first line of the CSV forms; readers skip lines that start with '#'.
+std::string tracks_csv_version_line(double fps);
+
 // `rovis tracks --format json` (schema in docs/tracks.md): format, version, fps, duration,
 // channels with their group and samples, and the timeline of words and phonemes, in seconds.
 std::string animation_to_json(const Tracks& t, const Utterance& u, const SampledTracks& s);
-// The same with `keys` in place of `samples` (`rovis tracks --keys`).
+// The same with `keys` in place of `samples` (`rovis tracks --keys`; KeysDocument writes it, and
+// a long text a passage at a time).
 std::string animation_keys_to_json(const Tracks& t, const Utterance& u, const KeySet& keys, double fps);
 // `--format csv`: the version line, a header "time,<channel>..." and one row per frame.
 std::string animation_to_csv(const SampledTracks& s);

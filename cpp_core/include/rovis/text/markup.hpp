@@ -58,9 +58,13 @@ struct Script {
   }
 };
 
+// Whether a text is all there is, or a part of a longer one that goes on after it.
+enum class TextEnd : std::uint8_t { Final, Continues };
+
 // Throws InputError (line:column, caret snippet) for an unknown, malformed, stray or unclosed
-// tag, and for a text with no words to speak.
-Script parse_script(const NormalizedText& text);
+// tag, and for a text with no words to speak. A text that `Continues` may end with an emotion
+// open and may have no words: the rest of the text has them.
+Script parse_script(const NormalizedText& text, TextEnd end = TextEnd::Final);
 
 // Romanian words for a number, as spoken in counting ("douăzeci și unu"). `feminine` gives the
 // form that agrees with a feminine noun ("două", "douăzeci și una").

@@ -2,6 +2,7 @@
 // Stage "tracks": the engine's result. Per channel its occurrences (knots, alpha, omega), to be
 // evaluated at any time or sampled at a frame rate, plus a timeline of words and phonemes.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -14,6 +15,8 @@
 namespace rovis {
 
 struct KeySet;
+struct KeyRange;
+class PassageAnimator;
 
 struct TimedPhoneme {
   std::uint32_t phoneme = 0;  // index into the utterance's phonemes
@@ -84,7 +87,8 @@ class Tracks {
   // and `rests` are extra occurrences of viseme.sil (silences the text has no pause for).
   static Tracks from_segments(const Utterance& u, const std::vector<Segment>& segments, const AnimationSettings& settings,
                               const PhonemeTimes* times, const std::vector<Occurrence>& rests);
-  friend KeySet fit_keys(const Tracks& tracks, double tolerance);  // reads the groups and reaches
+  friend KeySet fit_keys(const Tracks& tracks, double tolerance, KeyRange range);  // reads the groups and reaches
+  friend class PassageAnimator;        // builds a passage's tracks from its segments
   void index_occurrences();            // sorts and records each channel's longest occurrence
   std::vector<Seconds> longest_;       // per channel, the longest t4 - t1
   struct GroupRange {
@@ -110,6 +114,21 @@ class Tracks {
   int dominance_centres_before(Seconds t) const;
   void normalize_groups(float* weights) const;
 };
+
+// The pace within words at rate 1, summed over the utterances of a text in order: what
+// `syllables_per_second` turns into a rate. `state` carries the timing from one to the next.
+struct Pace {
+  double speaking_seconds = 0.0;
+  std::size_t syllables = 0;
+  std::optional<TimingState> state;
+};
+// Adds `u` to `pace`; returns its segments at rate 1.
+std::vector<Segment> time_pace(const Utterance& u, Pace& pace);
+// The rate the settings ask for: `rate`, or the one that gives `syllables_per_second` at `pace`.
+// Throws rovis::Error for settings outside their limits.
+double speech_rate(const AnimationSettings& settings, const Pace& pace);
+// Timing and context rules at `rate`, from `start` (none: the start of an utterance).
+std::vector<Segment> engine_segments(const Utterance& u, const AnimationSettings& settings, double rate, std::optional<TimingState> start);
 
 // The engine: timing, context rules, tracks. Throws rovis::Error for bad settings.
 Tracks animate(const Utterance& u, const AnimationSettings& settings = {});

@@ -3,6 +3,7 @@
 // keyed curve stays within a tolerance of the engine's normalized curve, so an animator can edit
 // keys without fighting hundreds of them.
 #include <cstddef>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -30,8 +31,17 @@ struct KeySet {
   std::size_t occurrence_count = 0;
 };
 
-// Fits keys to every channel. Throws rovis::Error for a tolerance <= 0.
-KeySet fit_keys(const Tracks& tracks, double tolerance = 0.01);
+// The stretch of time whose keys a fit makes: a long text's passage owns [from, to] (passages.hpp).
+// A channel moving at `from` or `to` gets a key there with the curve's value, so the keys of
+// neighbouring passages meet in one point.
+struct KeyRange {
+  double from = -std::numeric_limits<double>::infinity();
+  double to = std::numeric_limits<double>::infinity();
+};
+
+// Fits keys to every channel within `range`. Throws rovis::Error for a tolerance outside
+// limits::kTolerance or an empty range.
+KeySet fit_keys(const Tracks& tracks, double tolerance = 0.01, KeyRange range = {});
 
 // Keys for any sampled curve (`values` at `rate` Hz from time 0; between samples the straight
 // line), within `tolerance` of it: for a rig's shape key that mixes several channels.
