@@ -86,9 +86,10 @@ void append_csv_key(std::string& out, std::string_view channel, const Key& k) {
   out.append(channel);
   char number[32];
   for (const double x : {k.time, k.value, k.left_time, k.left_value, k.right_time, k.right_value}) {
-    // Ten digits: the handles keep the fit's precision, far below the 0.01 tolerance.
-    std::snprintf(number, sizeof number, ",%.10g", x);
-    out.append(number);
+    // Ten digits (printf's %.10g, without its locale and parsing): the handles keep the fit's
+    // precision, far below the 0.01 tolerance.
+    out.push_back(',');
+    out.append(number, std::to_chars(number, number + sizeof number, x, std::chars_format::general, 10).ptr);
   }
   out.push_back('\n');
 }

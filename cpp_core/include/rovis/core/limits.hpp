@@ -23,8 +23,9 @@ inline constexpr double kLongestAnimation = 24.0 * 3600.0;  // seconds: a day of
 inline constexpr Range kTime{0.0, kLongestAnimation};       // a label's or a cue's time, seconds
 inline constexpr std::size_t kMostFrames = 2'000'000;       // sampled at once: 23 hours at 24 fps
 inline constexpr std::size_t kLongestWord = 200;             // letters; Romanian's longest words have about 30
-// Bytes of UTF-8 text read as one: 1 MB of prose is 19 hours of speech, so more than this could
-// not be spoken in kLongestAnimation even at the fastest rate. It bounds the reading's memory.
+// Bytes of UTF-8 text read as one: 1 MB of prose is about 17 hours of speech, so more than
+// this could not be spoken in kLongestAnimation even at the fastest rate. It bounds the
+// reading's memory.
 inline constexpr std::size_t kLongestText = 16u << 20;
 }  // namespace limits
 
