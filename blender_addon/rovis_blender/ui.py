@@ -1,7 +1,9 @@
 """The RoVis tab in the 3D View's sidebar."""
+import textwrap
+
 import bpy
 
-from . import properties, translations
+from . import native, properties, translations
 from .logic import head as head_logic
 
 
@@ -35,6 +37,12 @@ class VIEW3D_PT_rovis(SidebarPanel, bpy.types.Panel):
 
         def tr(text):
             return translations.tr(text, language)
+
+        if native.core is None:  # first, before the settings it would make useless (labels do not wrap)
+            box = layout.box()
+            box.alert = True
+            for k, line in enumerate(textwrap.wrap(native.LOAD_ERROR, 48)):
+                box.label(text=line, icon="ERROR" if k == 0 else "BLANK1")
 
         box = layout.box()
         box.label(text=tr("Text"), icon="TEXT")
