@@ -17,6 +17,17 @@
 #include "files.hpp"
 #include "rovis/core/limits.hpp"
 
+#ifdef _WIN32
+// Windows port pending: the batch runner is built on fork-free POSIX process control
+// (posix_spawnp + pipes + poll, waitpid/kill, flock on the run folder, mkdtemp, sigaction).
+#include <stdexcept>
+namespace rovis::cli {
+int batch_command(int, char**) {
+  throw std::runtime_error("rovis batch is not available on Windows yet");
+}
+}  // namespace rovis::cli
+#else
+
 #include <fcntl.h>
 #include <poll.h>
 #include <spawn.h>
@@ -589,3 +600,4 @@ int batch_command(int argc, char** argv) {
 }
 
 }  // namespace rovis::cli
+#endif  // _WIN32

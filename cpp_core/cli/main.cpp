@@ -18,6 +18,19 @@
 #include "rovis/phonology/phonemize.hpp"
 #include "rovis/speech/labels.hpp"
 
+#ifdef _WIN32
+#include <fcntl.h>
+#include <io.h>
+#ifndef NOMINMAX
+#define NOMINMAX
+#endif
+#define WIN32_LEAN_AND_MEAN
+#include <windows.h>
+#include <shellapi.h>  // CommandLineToArgvW (shell32, in MinGW's default libraries)
+
+#include <vector>
+#endif
+
 namespace {
 constexpr std::string_view kUsage =
     "usage: rovis [--help] [--version] COMMAND [ARGS]\n"
@@ -175,6 +188,30 @@ int tracks_command(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef _WIN32
+  // Windows hands main() its arguments in the ANSI code page, which has no ă, ș or ț: they are
+  // rebuilt as UTF-8 from the UTF-16 command line, the encoding every command expects. And the
+  // C runtime's text mode would turn \n into \r\n in the output and drop \r from the input.
+  _setmode(_fileno(stdin), _O_BINARY);
+  _setmode(_fileno(stdout), _O_BINARY);
+  static std::vector<std::string> utf8_args;
+  static std::vector<char*> utf8_argv;
+  int wide_count = 0;
+  if (wchar_t** wide = ::CommandLineToArgvW(::GetCommandLineW(), &wide_count); wide != nullptr) {
+    for (int i = 0; i < wide_count; ++i) {
+      const int size = ::WideCharToMultiByte(CP_UTF8, 0, wide[i], -1, nullptr, 0, nullptr, nullptr);
+      std::string arg(size > 0 ? static_cast<std::size_t>(size) : 1, '\0');
+      if (size > 0) ::WideCharToMultiByte(CP_UTF8, 0, wide[i], -1, arg.data(), size, nullptr, nullptr);
+      arg.resize(arg.size() - 1);  // the terminating NUL
+      utf8_args.push_back(std::move(arg));
+    }
+    ::LocalFree(wide);
+    for (std::string& arg : utf8_args) utf8_argv.push_back(arg.data());
+    utf8_argv.push_back(nullptr);
+    argc = wide_count;
+    argv = utf8_argv.data();
+  }
+#endif
   const std::string_view command = argc >= 2 ? argv[1] : "";
   if (command == "--help" || command == "-h") {
     print(stdout, kUsage);

@@ -257,6 +257,16 @@ TEST(CircularInterpolation, StillAndStraightRegionsBakeTheSameFormula) {
   EXPECT_GT(still, n / 4) << "at frame 0 only the first key plays: its last third stays exactly where it was";
 }
 
+// The choice of loop asks the CPU itself; GCC's own answer (libgcc's) is the reference here.
+TEST(CircularInterpolation, TheFastLoopIsChosenExactlyWhereTheCpuRunsAvx2WithFma) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  __builtin_cpu_init();
+  EXPECT_EQ(rovis::circular_kernel::cpu_runs_avx2_with_fma(), __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"));
+#else
+  GTEST_SKIP() << "GCC on x86-64 gives the reference";
+#endif
+}
+
 // The bake's loop is built twice (circular_kernel.hpp), and a CPU with AVX2 runs only the second,
 // with its streaming stores: on frames whose start is not 16-byte aligned, on a block's tail,
 // past a full turn (weight 5), both must give the same positions.

@@ -3,7 +3,16 @@
 
 #include <fcntl.h>
 #include <sys/stat.h>
+#ifdef _WIN32
+#include <io.h>
+#ifndef NOMINMAX
+#define NOMINMAX
+#endif
+#define WIN32_LEAN_AND_MEAN
+#include <windows.h>
+#else
 #include <unistd.h>
+#endif
 
 #include <algorithm>
 #include <cerrno>
@@ -49,6 +58,57 @@ fs::path destination_of(const fs::path& path) {
 }
 
 }  // namespace
+
+#ifdef _WIN32
+// Windows: the same contract with the CRT's wide-character calls. Files are opened in binary mode
+// (no \n -> \r\n), the temporary replaces the destination with MoveFileExW (rename() does not
+// replace on Windows), and there is no mode to carry over (no fchmod; a read-only file stays a
+// failure to replace, as it should).
+void write_file(const fs::path& path, const std::function<void(int)>& write) {
+  if (path == "-") {
+    std::fflush(stdout);
+    _setmode(_fileno(stdout), _O_BINARY);
+    write(_fileno(stdout));
+    return;
+  }
+  const fs::path target = destination_of(path);
+  std::error_code status_error;
+  const fs::file_status existing = fs::status(target, status_error);
+  if (fs::exists(existing) && !fs::is_regular_file(existing)) {  // NUL, CON, a named pipe
+    Descriptor out(::_wopen(target.c_str(), _O_WRONLY | _O_BINARY | _O_NOINHERIT));
+    if (out.get() < 0) throw Error("cannot write " + path.string() + ": " + reason());
+    write(out.get());
+    if (!out.close()) throw Error("cannot write " + path.string() + ": " + reason());
+    return;
+  }
+  const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::random_device random;
+  fs::path temporary;
+  int fd = -1;
+  for (int attempt = 0; attempt < 32 && fd < 0; ++attempt) {
+    std::string name(1, '.');
+    name.append(target.filename().string()).append(1, '.').append(std::to_string(random())).append(std::to_string(random())).append(".partial");
+    temporary = folder / fs::u8path(name);
+    fd = ::_wopen(temporary.c_str(), _O_WRONLY | _O_CREAT | _O_EXCL | _O_BINARY | _O_NOINHERIT, _S_IREAD | _S_IWRITE);
+    if (fd < 0 && errno != EEXIST) throw Error("cannot write " + path.string() + ": " + reason());
+  }
+  if (fd < 0) throw Error("cannot write " + path.string() + ": no free temporary name beside it");
+  Descriptor out(fd);
+  auto discard = [&] {
+    std::error_code ignored;
+    fs::remove(temporary, ignored);
+  };
+  try {
+    write(out.get());
+    if (!out.close()) throw Error("cannot write " + path.string() + ": " + reason());
+    if (!::MoveFileExW(temporary.c_str(), target.c_str(), MOVEFILE_REPLACE_EXISTING | MOVEFILE_WRITE_THROUGH))
+      throw Error("cannot write " + path.string() + ": " + std::system_category().message(static_cast<int>(::GetLastError())));
+  } catch (...) {
+    discard();
+    throw;
+  }
+}
+#else
 
 void write_file(const fs::path& path, const std::function<void(int)>& write) {
   if (path == "-") {
@@ -96,9 +156,15 @@ void write_file(const fs::path& path, const std::function<void(int)>& write) {
   }
 }
 
+#endif  // _WIN32
+
 void write_all(int descriptor, const void* data, std::size_t size, const fs::path& path) {
   for (std::size_t done = 0; done < size;) {
+#ifdef _WIN32
+    const int n = ::_write(descriptor, static_cast<const char*>(data) + done, static_cast<unsigned>(std::min<std::size_t>(size - done, 1u << 30)));
+#else
     const ssize_t n = ::write(descriptor, static_cast<const char*>(data) + done, size - done);
+#endif
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) throw Error("cannot write " + path.string() + ": " + reason());
     done += static_cast<std::size_t>(n);
@@ -127,11 +193,24 @@ void Spill::append(const void* data, std::size_t size) {
     std::error_code error;
     const fs::path folder = fs::temp_directory_path(error);
     if (error) throw Error("no temporary folder for a long document: " + error.message());
+#ifdef _WIN32
+    // No unlinking an open file on Windows: _O_TEMPORARY deletes it when the last handle closes.
+    std::random_device random;
+    int fd = -1;
+    for (int attempt = 0; attempt < 32 && fd < 0; ++attempt) {
+      const fs::path name = folder / ("rovis-spill-" + std::to_string(random()) + std::to_string(random()));
+      fd = ::_wopen(name.c_str(), _O_RDWR | _O_CREAT | _O_EXCL | _O_BINARY | _O_TEMPORARY | _O_NOINHERIT, _S_IREAD | _S_IWRITE);
+      if (fd < 0 && errno != EEXIST) break;
+    }
+    if (fd < 0) throw Error("cannot make a temporary file in " + folder.string() + ": " + reason());
+    file_ = ::_fdopen(fd, "w+b");
+#else
     std::string name = (folder / "rovis-spill-XXXXXX").string();
     const int fd = ::mkstemp(name.data());  // O_EXCL with an unpredictable name
     if (fd < 0) throw Error("cannot make a temporary file in " + folder.string() + ": " + reason());
     ::unlink(name.c_str());  // unnamed from now on: nothing is left behind
     file_ = ::fdopen(fd, "w+b");
+#endif
     if (file_ == nullptr) {
       ::close(fd);
       throw Error("cannot open a temporary file in " + folder.string() + ": " + reason());
@@ -161,5 +240,35 @@ void Spill::read(const std::function<void(const char*, std::size_t)>& sink, std:
   }
   if (!buffer_.empty()) sink(buffer_.data(), buffer_.size());
 }
+
+#ifdef _WIN32
+fs::path own_module_folder() {
+  HMODULE self = nullptr;
+  if (!::GetModuleHandleExW(GET_MODULE_HANDLE_EX_FLAG_FROM_ADDRESS | GET_MODULE_HANDLE_EX_FLAG_UNCHANGED_REFCOUNT,
+                            reinterpret_cast<LPCWSTR>(&own_module_folder), &self))
+    return {};
+  std::wstring name(32768, L'\0');
+  name.resize(::GetModuleFileNameW(self, name.data(), static_cast<DWORD>(name.size())));
+  return name.empty() ? fs::path{} : fs::path(name).parent_path();
+}
+
+std::string narrow_path(const fs::path& path) {
+  std::wstring short_name(32768, L'\0');
+  short_name.resize(::GetShortPathNameW(path.c_str(), short_name.data(), static_cast<DWORD>(short_name.size())));
+  if (short_name.empty()) short_name = path.wstring();
+  std::string narrow;
+  for (const wchar_t c : short_name) {
+    if (c > 0x7f) {  // no 8.3 names on this volume: the ANSI form, where the code page can spell it
+      try {
+        return path.string();
+      } catch (const std::exception&) {
+        return {};
+      }
+    }
+    narrow.push_back(static_cast<char>(c));
+  }
+  return narrow;
+}
+#endif
 
 }  // namespace rovis

@@ -51,8 +51,7 @@ namespace kernel = circular_kernel;
 // AVX2 with FMA where the CPU has it (about twice the baseline's speed), else the baseline loop.
 kernel::BlockKernel pick_block_kernel() {
 #if defined(ROVIS_HAVE_AVX2_KERNEL)
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return kernel::evaluate_block_avx2;
+  if (kernel::cpu_runs_avx2_with_fma()) return kernel::evaluate_block_avx2;
 #endif
   return kernel::evaluate_block_baseline;
 }

@@ -38,6 +38,8 @@ struct BlockJob {
 using BlockKernel = void (*)(const BlockJob&);
 void evaluate_block_baseline(const BlockJob& job);
 void evaluate_block_avx2(const BlockJob& job);  // only where circular_kernel_avx2.cpp is built
+// Whether this CPU, and the system on it, run AVX2 with FMA.
+bool cpu_runs_avx2_with_fma();
 
 // 512 vertices: a block's arc data for two keys (40 KB) and its accumulators stay in L1 and L2
 // across all of the block's frames, so the loop is bound by arithmetic, not by memory.

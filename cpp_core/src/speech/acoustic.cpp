@@ -25,6 +25,10 @@
 #include "rovis/speech/features.hpp"
 #include "rovis/speech/landmarks.hpp"
 
+#ifdef _WIN32
+#include "rovis/core/files.hpp"
+#endif
+
 #ifndef ROVIS_ACOUSTIC_MODEL_DIR
 #define ROVIS_ACOUSTIC_MODEL_DIR ""
 #endif
@@ -196,10 +200,31 @@ Seconds boundary(int frame) { return Seconds{frame * kFrame + kBoundaryOffset}; 
 
 }  // namespace
 
+#ifdef _WIN32
+namespace {
+
+// Windows builds carry the model with them, in acoustic-model/ beside this module (the .pyd in
+// rovis/, or rovis.exe): the build machine's ROVIS_ACOUSTIC_MODEL_DIR means nothing on a user's
+// machine. pocketsphinx opens its files by narrow names (files.hpp, narrow_path). Empty when
+// there is none.
+std::filesystem::path bundled_acoustic_model() {
+  const std::filesystem::path model = own_module_folder() / "acoustic-model";
+  std::error_code ignored;
+  if (!std::filesystem::exists(model / "mdef", ignored)) return {};
+  const std::string narrow = narrow_path(model);
+  return narrow.empty() ? model : std::filesystem::path(narrow);
+}
+
+}  // namespace
+#endif
+
 std::filesystem::path default_acoustic_model() {
   if (const char* chosen = std::getenv("ROVIS_ACOUSTIC_MODEL"); chosen != nullptr && *chosen != '\0') return chosen;
   const std::filesystem::path built = ROVIS_ACOUSTIC_MODEL_DIR;
   std::error_code ignored;
+#ifdef _WIN32
+  if (built.empty() || !std::filesystem::exists(built / "mdef", ignored)) return bundled_acoustic_model();
+#endif
   return !built.empty() && std::filesystem::exists(built / "mdef", ignored) ? built : std::filesystem::path{};
 }
 

@@ -29,7 +29,11 @@ void require_rate(int rate, const std::string& what) {
 // The file opened for reading, with its rate and length checked.
 SoundFile open_sound(const std::filesystem::path& path, SF_INFO& info) {
   info = SF_INFO{};
+#ifdef _WIN32
+  SoundFile file(sf_wchar_open(path.c_str(), SFM_READ, &info));  // a UTF-16 path: any name opens
+#else
   SoundFile file(sf_open(path.c_str(), SFM_READ, &info));
+#endif
   if (!file) throw Error("cannot read the audio file " + path.string() + ": " + sf_strerror(nullptr));
   require_rate(info.samplerate, path.string());
   if (info.frames <= 0 || info.channels <= 0) throw Error(path.string() + " holds no audio samples");

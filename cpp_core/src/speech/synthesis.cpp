@@ -18,7 +18,12 @@
 #include "rovis/core/limits.hpp"
 #include "rovis/text/normalize.hpp"
 
-#if !defined(_WIN32)
+#if defined(_WIN32)
+#include <cstdlib>
+#include <filesystem>
+
+#include "rovis/core/files.hpp"
+#else
 #define ROVIS_SYNTHESIS_IN_A_CHILD 1
 #include <fcntl.h>
 #include <signal.h>
@@ -55,13 +60,31 @@ std::mutex& espeak_lock() {
   return lock;
 }
 
+#ifdef _WIN32
+// The folder holding espeak-ng-data beside this module (the .pyd or the .exe), so that a Windows
+// build can carry its data with it: "" when there is none or ESPEAK_DATA_PATH is set (espeak-ng's
+// own lookup: the argument, ESPEAK_DATA_PATH, the registry).
+std::string bundled_espeak_data() {
+  if (const char* set = std::getenv("ESPEAK_DATA_PATH"); set != nullptr && *set != '\0') return {};
+  const std::filesystem::path folder = own_module_folder();
+  std::error_code error;
+  if (folder.empty() || !std::filesystem::exists(folder / "espeak-ng-data" / "phontab", error)) return {};
+  return narrow_path(folder);
+}
+#endif
+
 // Started once: espeak_Terminate waits forever in synchronous mode (espeak-ng 1.51), so the
 // library cannot be restarted. The voice list is read here too, once: it is no part of the
 // synthesizer's state, and every child would read it again (1.3 ms). Call with espeak_lock()
 // held. Returns the sample rate.
 int start_espeak() {
   static const int rate = [] {
+#ifdef _WIN32
+    const std::string data = bundled_espeak_data();
+    const int r = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, data.empty() ? nullptr : data.c_str(),
+#else
     const int r = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, nullptr,
+#endif
                                     espeakINITIALIZE_PHONEME_EVENTS | espeakINITIALIZE_PHONEME_IPA | espeakINITIALIZE_DONT_EXIT);
     if (r > 0) {
       espeak_SetSynthCallback(collect);
@@ -69,7 +92,12 @@ int start_espeak() {
     }
     return r;
   }();
+#ifdef _WIN32
+  // The Windows build carries its data: name that folder, not a Debian package.
+  if (rate <= 0) throw Error("espeak-ng cannot start: is espeak-ng-data (with phontab) beside the rovis module, or ESPEAK_DATA_PATH set?");
+#else
   if (rate <= 0) throw Error("espeak-ng cannot start: is its data installed (Debian package espeak-ng-data)?");
+#endif
   return rate;
 }
 

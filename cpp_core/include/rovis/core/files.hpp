@@ -49,4 +49,14 @@ class Spill {
   std::size_t size_ = 0;
 };
 
+#ifdef _WIN32
+// The folder of the binary that holds RoVis's code (the .pyd, or rovis.exe): a Windows build
+// carries its data beside it. Empty if Windows cannot say.
+std::filesystem::path own_module_folder();
+// `path` spelled for C libraries that open files by narrow names in the ANSI code page
+// (espeak-ng, pocketsphinx): its 8.3 short name, which is ASCII; else its ANSI form; "" when
+// neither can spell it.
+std::string narrow_path(const std::filesystem::path& path);
+#endif
+
 }  // namespace rovis
