@@ -57,106 +57,87 @@ fs::path destination_of(const fs::path& path) {
   return target;
 }
 
+// The system's side of write_file. Windows: the CRT's wide-character calls, in binary mode (no
+// \n -> \r\n), MoveFileExW to replace (rename() does not replace there), and no mode to carry
+// over (a read-only file stays a failure to replace, as it should).
+#ifdef _WIN32
+int standard_output() {
+  std::fflush(stdout);
+  _setmode(_fileno(stdout), _O_BINARY);
+  return _fileno(stdout);
+}
+int open_in_place(const fs::path& path) { return ::_wopen(path.c_str(), _O_WRONLY | _O_BINARY | _O_NOINHERIT); }
+int create_exclusively(const fs::path& path, fs::perms) {
+  return ::_wopen(path.c_str(), _O_WRONLY | _O_CREAT | _O_EXCL | _O_BINARY | _O_NOINHERIT, _S_IREAD | _S_IWRITE);
+}
+bool keep_mode(int, fs::perms) { return true; }
+void replace(const fs::path& temporary, const fs::path& target, const fs::path& path) {
+  if (!::MoveFileExW(temporary.c_str(), target.c_str(), MOVEFILE_REPLACE_EXISTING | MOVEFILE_WRITE_THROUGH))
+    throw Error("cannot write " + path.string() + ": " + std::system_category().message(static_cast<int>(::GetLastError())));
+}
+#else
+int standard_output() { return STDOUT_FILENO; }
+int open_in_place(const fs::path& path) { return ::open(path.c_str(), O_WRONLY | O_CLOEXEC); }
+int create_exclusively(const fs::path& path, fs::perms mode) {
+  return ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, static_cast<mode_t>(mode));
+}
+// The mode the file had (open's mode passed through the umask).
+bool keep_mode(int fd, fs::perms mode) { return ::fchmod(fd, static_cast<mode_t>(mode)) == 0; }
+void replace(const fs::path& temporary, const fs::path& target, const fs::path& path) {
+  if (::rename(temporary.c_str(), target.c_str()) != 0) throw Error("cannot write " + path.string() + ": " + reason());
+}
+#endif
+
 }  // namespace
 
-#ifdef _WIN32
-// Windows: the same contract with the CRT's wide-character calls. Files are opened in binary mode
-// (no \n -> \r\n), the temporary replaces the destination with MoveFileExW (rename() does not
-// replace on Windows), and there is no mode to carry over (no fchmod; a read-only file stays a
-// failure to replace, as it should).
 void write_file(const fs::path& path, const std::function<void(int)>& write) {
   if (path == "-") {
-    std::fflush(stdout);
-    _setmode(_fileno(stdout), _O_BINARY);
-    write(_fileno(stdout));
+    write(standard_output());
     return;
   }
   const fs::path target = destination_of(path);
   std::error_code status_error;
-  const fs::file_status existing = fs::status(target, status_error);
-  if (fs::exists(existing) && !fs::is_regular_file(existing)) {  // NUL, CON, a named pipe
-    Descriptor out(::_wopen(target.c_str(), _O_WRONLY | _O_BINARY | _O_NOINHERIT));
-    if (out.get() < 0) throw Error("cannot write " + path.string() + ": " + reason());
-    write(out.get());
-    if (!out.close()) throw Error("cannot write " + path.string() + ": " + reason());
-    return;
-  }
-  const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  std::random_device random;
-  fs::path temporary;
-  int fd = -1;
-  for (int attempt = 0; attempt < 32 && fd < 0; ++attempt) {
-    std::string name(1, '.');
-    name.append(target.filename().string()).append(1, '.').append(std::to_string(random())).append(std::to_string(random())).append(".partial");
-    temporary = folder / fs::u8path(name);
-    fd = ::_wopen(temporary.c_str(), _O_WRONLY | _O_CREAT | _O_EXCL | _O_BINARY | _O_NOINHERIT, _S_IREAD | _S_IWRITE);
-    if (fd < 0 && errno != EEXIST) throw Error("cannot write " + path.string() + ": " + reason());
-  }
-  if (fd < 0) throw Error("cannot write " + path.string() + ": no free temporary name beside it");
-  Descriptor out(fd);
-  auto discard = [&] {
-    std::error_code ignored;
-    fs::remove(temporary, ignored);
-  };
-  try {
-    write(out.get());
-    if (!out.close()) throw Error("cannot write " + path.string() + ": " + reason());
-    if (!::MoveFileExW(temporary.c_str(), target.c_str(), MOVEFILE_REPLACE_EXISTING | MOVEFILE_WRITE_THROUGH))
-      throw Error("cannot write " + path.string() + ": " + std::system_category().message(static_cast<int>(::GetLastError())));
-  } catch (...) {
-    discard();
-    throw;
-  }
-}
-#else
-
-void write_file(const fs::path& path, const std::function<void(int)>& write) {
-  if (path == "-") {
-    write(STDOUT_FILENO);
-    return;
-  }
-  const fs::path target = destination_of(path);
-  struct stat existing {};
-  const bool exists = ::stat(target.c_str(), &existing) == 0;
-  if (exists && !S_ISREG(existing.st_mode)) {
-    // A FIFO, a device or a terminal: written in place; renaming over it would replace it.
-    Descriptor out(::open(target.c_str(), O_WRONLY | O_CLOEXEC));
+  const fs::file_status existing = fs::status(target, status_error);  // through links, as stat()
+  const bool exists = fs::exists(existing);
+  if (exists && !fs::is_regular_file(existing)) {
+    // A FIFO, a device or a terminal (NUL, CON on Windows): written in place; renaming over it
+    // would replace it.
+    Descriptor out(open_in_place(target));
     if (out.get() < 0) throw Error("cannot write " + path.string() + ": " + reason());
     write(out.get());
     if (!out.close()) throw Error("cannot write " + path.string() + ": " + reason());
     return;
   }
   // A new name nobody can predict, created exclusively and never through a link.
+  const fs::perms mode = exists ? existing.permissions() & fs::perms::mask : fs::perms(0666);
   const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
   std::random_device random;
   fs::path temporary;
   int fd = -1;
   for (int attempt = 0; attempt < 32 && fd < 0; ++attempt) {
-    std::string name(1, '.');  // (appended piece by piece: GCC 12 warns falsely of overlap on a chain of +)
-    name.append(target.filename().string()).append(1, '.').append(std::to_string(random())).append(std::to_string(random())).append(".partial");
+    // ".NAME.<random>.partial", joined as paths: no conversion of NAME's characters anywhere.
+    fs::path name(".");
+    name += target.filename();
+    std::string tail(1, '.');  // (appended piece by piece: GCC 12 warns falsely of overlap on a chain of +)
+    tail.append(std::to_string(random())).append(std::to_string(random())).append(".partial");
+    name += tail;
     temporary = folder / name;
-    fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, exists ? (existing.st_mode & 07777) : 0666);
+    fd = create_exclusively(temporary, mode);
     if (fd < 0 && errno != EEXIST) throw Error("cannot write " + path.string() + ": " + reason());
   }
   if (fd < 0) throw Error("cannot write " + path.string() + ": no free temporary name beside it");
   Descriptor out(fd);
-  auto discard = [&] {
-    std::error_code ignored;
-    fs::remove(temporary, ignored);
-  };
   try {
-    // The mode the file had (open's mode passed through the umask).
-    if (exists && ::fchmod(out.get(), existing.st_mode & 07777) != 0) throw Error("cannot write " + path.string() + ": " + reason());
+    if (exists && !keep_mode(out.get(), mode)) throw Error("cannot write " + path.string() + ": " + reason());
     write(out.get());
     if (!out.close()) throw Error("cannot write " + path.string() + ": " + reason());
-    if (::rename(temporary.c_str(), target.c_str()) != 0) throw Error("cannot write " + path.string() + ": " + reason());
+    replace(temporary, target, path);
   } catch (...) {
-    discard();
+    std::error_code ignored;
+    fs::remove(temporary, ignored);
     throw;
   }
 }
-
-#endif  // _WIN32
 
 void write_all(int descriptor, const void* data, std::size_t size, const fs::path& path) {
   for (std::size_t done = 0; done < size;) {
