@@ -44,11 +44,20 @@ include(RovisEmbed)
 find_package(glm CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 find_package(Utf8proc REQUIRED)
-if(ROVIS_BUILD_PYTHON OR ROVIS_BUILD_TESTS)
+# A release (scripts/build-release) cross-builds one module per Python ABI of the Blenders it
+# serves, from those Pythons' headers alone: no interpreter of the target runs here. Each entry is
+# "TAG|INCLUDE_DIR|MODULE_SUFFIX[|IMPORT_LIBRARY]", for example
+#   "cp313|/x/include/python3.13|.cpython-313-darwin.so"  or  "cp311|/x/include|.cp311-win_amd64.pyd|/x/libs/python311.lib"
+set(ROVIS_PYTHON_TARGETS "" CACHE STRING "Cross builds: the Python ABIs to build _rovis for (see CMakeLists.txt)")
+if(ROVIS_BUILD_TESTS OR (ROVIS_BUILD_PYTHON AND NOT ROVIS_PYTHON_TARGETS))
   find_package(Python 3.11 COMPONENTS Interpreter Development.Module REQUIRED)
 endif()
 if(ROVIS_BUILD_PYTHON)
-  set(PYBIND11_FINDPYTHON ON)
+  if(ROVIS_PYTHON_TARGETS)
+    set(PYBIND11_NOPYTHON ON)
+  else()
+    set(PYBIND11_FINDPYTHON ON)
+  endif()
   find_package(pybind11 CONFIG REQUIRED)
 endif()
 

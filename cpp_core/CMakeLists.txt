@@ -13,7 +13,7 @@ function(rovis_stage_library name)
 endfunction()
 
 rovis_stage_library(core SOURCES src/core/error.cpp src/core/files.cpp src/core/limits.cpp src/core/tsv.cpp src/core/version.cpp
-  PRIVATE_LINKS utf8proc::utf8proc)
+  PRIVATE_LINKS utf8proc::utf8proc ${CMAKE_DL_LIBS})  # dladdr finds the module's folder (files.hpp)
 target_compile_definitions(rovis_core PRIVATE ROVIS_VERSION_STRING="${PROJECT_VERSION}")
 file(GLOB ROVIS_DATA_FILES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/data/*.tsv")
 rovis_embed_data(TARGET rovis_core FILES ${ROVIS_DATA_FILES})

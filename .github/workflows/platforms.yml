@@ -27,9 +27,22 @@ jobs:
           name: dist
           path: build/dist/
 
-  windows:
+  # Each platform's artifacts on a real machine of it, for each Python its Blenders use: the
+  # module lane (tests/release/test_release_module.py) and the add-on lane in PyPI's official bpy.
+  test:
     needs: release
-    runs-on: windows-2022
+    strategy:
+      fail-fast: false
+      matrix:
+        include:
+          - {os: windows-2022, platform: windows-x64, python: "3.11", bpy: "4.5.*", suffix: .cp311-win_amd64.pyd}
+          - {os: windows-2022, platform: windows-x64, python: "3.13", bpy: "5.2.*", suffix: .cp313-win_amd64.pyd}
+          - {os: macos-14, platform: macos-arm64, python: "3.11", bpy: "4.5.*", suffix: .cpython-311-darwin.so}
+          - {os: macos-14, platform: macos-arm64, python: "3.13", bpy: "5.2.*", suffix: .cpython-313-darwin.so}
+          - {os: macos-13, platform: macos-x64, python: "3.11", bpy: "4.5.*", suffix: .cpython-311-darwin.so}
+          - {os: ubuntu-22.04, platform: linux-x64, python: "3.11", bpy: "4.2.*", suffix: .cpython-311-x86_64-linux-gnu.so}
+          - {os: ubuntu-22.04, platform: linux-x64, python: "3.13", bpy: "5.2.*", suffix: .cpython-313-x86_64-linux-gnu.so}
+    runs-on: ${{ matrix.os }}
     timeout-minutes: 60
     defaults:
       run:
@@ -42,46 +55,16 @@ jobs:
           path: dist
       - uses: actions/setup-python@v5
         with:
-          python-version: "3.11"
-      - name: the module lane (the Windows CPython, no Wine)
-        run: |
-          python -m pip install --disable-pip-version-check numpy pytest
-          mkdir addon && unzip -q dist/rovis_blender-*-windows-x64.zip -d addon
-          ROVIS_PACKAGE_PARENT="$(cygpath -w "$PWD/addon/rovis_blender")" python tests/windows/test_windows_module.py
-      - name: the add-on lane (bpy 4.5, Python 3.11)
-        run: |
-          python -m pip install --disable-pip-version-check "bpy==4.5.*"
-          python tests/blender/run_lane.py --bpy-python python --zip dist/rovis_blender-*-windows-x64.zip \
-            --install extension tests/blender/test_addon.py tests/blender/test_head.py tests/blender/test_generate.py \
-            tests/blender/test_export.py tests/blender/test_circular.py tests/blender/test_audio.py \
-            tests/blender/test_rigs.py tests/blender/test_characters.py tests/blender/test_textured_gltf.py
-
-  macos:
-    needs: release
-    runs-on: macos-14
-    timeout-minutes: 60
-    steps:
-      - uses: actions/checkout@v4
-      - uses: actions/download-artifact@v4
-        with:
-          name: dist
-          path: dist
-      - uses: actions/setup-python@v5
-        with:
-          python-version: "3.11"
-      # The module lane's checks name the Windows build today (its .pyd, its paths); they are
-      # generalised when scripts/build-release makes the macOS artifacts.
+          python-version: ${{ matrix.python }}
       - name: the module lane
         run: |
-          zip=$(ls dist/rovis_blender-*-macos-arm64.zip 2>/dev/null) ||
-            { echo "no macos-arm64 artifact: scripts/build-release does not build macOS yet (issue 18)"; exit 1; }
-          python -m pip install --disable-pip-version-check numpy pytest
-          mkdir addon && unzip -q "$zip" -d addon
-          ROVIS_PACKAGE_PARENT="$PWD/addon/rovis_blender" python tests/windows/test_windows_module.py
-      - name: the add-on lane (bpy 4.5, Python 3.11)
+          python -m pip install --disable-pip-version-check numpy
+          mkdir addon && unzip -q dist/rovis_blender-*-${{ matrix.platform }}.zip -d addon
+          parent="$PWD/addon/rovis_blender"
+          [ "$RUNNER_OS" = Windows ] && parent=$(cygpath -w "$parent")
+          ROVIS_PACKAGE_PARENT="$parent" ROVIS_MODULE_SUFFIX=${{ matrix.suffix }} python tests/release/test_release_module.py
+      - name: the add-on lane (bpy ${{ matrix.bpy }})
         run: |
-          python -m pip install --disable-pip-version-check "bpy==4.5.*"
-          python tests/blender/run_lane.py --bpy-python python --zip dist/rovis_blender-*-macos-arm64.zip \
-            --install extension tests/blender/test_addon.py tests/blender/test_head.py tests/blender/test_generate.py \
-            tests/blender/test_export.py tests/blender/test_circular.py tests/blender/test_audio.py \
-            tests/blender/test_rigs.py tests/blender/test_characters.py tests/blender/test_textured_gltf.py
+          python -m pip install --disable-pip-version-check "bpy==${{ matrix.bpy }}" pytest
+          python tests/blender/run_lane.py --bpy-python python --zip dist/rovis_blender-*-${{ matrix.platform }}.zip \
+            --install extension tests/blender/test_*.py

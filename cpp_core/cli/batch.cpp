@@ -129,7 +129,8 @@ Options parse_options(int argc, char** argv) {
   if (o.jobs == 0) o.jobs = std::max(1u, std::thread::hardware_concurrency());
   if (!o.rig.empty())
     o.rig_stamp = fs::absolute(o.rig).string() + " " + std::to_string(fs::file_size(o.rig)) + " " +
-                  std::to_string(fs::last_write_time(o.rig).time_since_epoch().count());
+                  // libc++ counts file times in __int128; 64 bits of nanoseconds last 292 years
+                  std::to_string(static_cast<long long>(fs::last_write_time(o.rig).time_since_epoch().count()));
   return o;
 }
 
@@ -328,13 +329,24 @@ struct Worker {
   fs::path log_path;
 };
 
+// A pipe neither end of which a worker inherits. macOS has no pipe2 before macOS 27; the
+// workers are started by this thread alone, so nothing can spawn between pipe and fcntl.
+bool pipe_closed_on_exec(int ends[2]) {
+#ifdef __linux__
+  return ::pipe2(ends, O_CLOEXEC) == 0;
+#else
+  if (::pipe(ends) != 0) return false;
+  return ::fcntl(ends[0], F_SETFD, FD_CLOEXEC) == 0 && ::fcntl(ends[1], F_SETFD, FD_CLOEXEC) == 0;
+#endif
+}
+
 Worker spawn_worker(const Options& o, unsigned index, const fs::path& run) {
   const fs::path log_path = run / ("worker-" + std::to_string(index) + ".log");
   // A new name in the run's own folder: never a file (or link) that was there before.
   const int log_fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (log_fd < 0) throw std::runtime_error("cannot write " + log_path.string());
   int in[2], out[2];
-  if (pipe2(in, O_CLOEXEC) != 0 || pipe2(out, O_CLOEXEC) != 0) {
+  if (!pipe_closed_on_exec(in) || !pipe_closed_on_exec(out)) {
     ::close(log_fd);
     throw std::runtime_error("cannot make a pipe");
   }
@@ -474,7 +486,7 @@ void run_workers(const Options& o, const fs::path& run, std::vector<Clip>& clips
     for (const Worker& w : workers)
       if (w.from >= 0) fds.push_back({w.from, POLLIN, 0});
     if (fds.empty()) break;
-    if (::poll(fds.data(), fds.size(), -1) < 0) continue;  // EINTR: a signal, checked above
+    if (::poll(fds.data(), static_cast<nfds_t>(fds.size()), -1) < 0) continue;  // EINTR: a signal, checked above
     for (Worker& w : workers) {
       if (w.from < 0) continue;
       const auto it = std::find_if(fds.begin(), fds.end(), [&](const pollfd& p) { return p.fd == w.from; });

@@ -247,6 +247,19 @@ def test_key_plan_scales_single_channels_and_samples_mixes():
         logic.keyplan.plan_curves(tracks, mapping, logic.keyplan.Settings(fps=24, density="sparse"))
 
 
+def test_caption_fonts_with_romanian_letters_are_looked_for_where_each_system_keeps_them():
+    # The release's own DejaVu first, everywhere; then the system's: a Windows or Mac user has no
+    # /usr/share/fonts, and Blender's built-in font lacks ă, ș, ț.
+    linux = logic.caption.romanian_font_candidates("/home/ana/addon", "linux")
+    assert linux[0] == "/home/ana/addon/fonts/DejaVuSans-Bold.ttf"
+    assert "/usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf" in linux
+    windows = logic.caption.romanian_font_candidates("C:\\Users\\Ștefan\\addon", "win32", "D:\\Win")
+    assert windows[0] == "C:\\Users\\Ștefan\\addon\\fonts\\DejaVuSans-Bold.ttf"
+    assert windows[1:] and all(f.startswith("D:\\Win\\Fonts\\") for f in windows[1:]), windows
+    mac = logic.caption.romanian_font_candidates("/Users/ana/addon", "darwin")
+    assert any(f.startswith("/System/Library/Fonts/") for f in mac) and not any("/usr/share" in f for f in mac)
+
+
 def test_captions_follow_the_words_as_written_or_the_syllables():
     text = "<vesel> Bună ziua! <vesel>"
     tracks = rovis.animate(text)

@@ -6,8 +6,11 @@ import bpy
 
 def test_installed_copy_is_used_not_the_source_tree(addon):
     # The zip must carry everything: the add-on runs from the user's scripts/extensions folder.
-    installed = os.path.dirname(addon.__file__)
-    assert os.environ["BLENDER_USER_RESOURCES"] in installed or os.environ["BLENDER_USER_SCRIPTS"] in installed, installed
+    # Compared as the system spells paths: Blender for Windows under Wine is given POSIX ones.
+    def spelled(path):
+        return os.path.normcase(os.path.abspath(path))
+    installed = spelled(os.path.dirname(addon.__file__))
+    assert any(installed.startswith(spelled(os.environ[v])) for v in ("BLENDER_USER_RESOURCES", "BLENDER_USER_SCRIPTS")), installed
 
 
 def test_native_core_loads_for_this_blenders_python(addon):

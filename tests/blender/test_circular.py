@@ -227,5 +227,7 @@ def test_a_bake_writes_through_a_link_and_keeps_the_caches_mode(api, tmp_path):
     summary = api.bake_circular(head, str(link), 1, 5)
     assert link.is_symlink() and os.path.samefile(link, shared), "the link stays"
     assert shared.stat().st_size == summary["bytes"] == 32 + 5 * len(head.data.vertices) * 12
-    assert shared.stat().st_mode & 0o777 == 0o640 and os.listdir(shared.parent) == ["head.pc2"]
+    assert os.listdir(shared.parent) == ["head.pc2"]
+    if os.name == "posix":  # Windows has no permission bits to keep, only read-only
+        assert shared.stat().st_mode & 0o777 == 0o640
     assert head.rovis_interpolation == "CIRCULAR", "the setting says what the object plays"

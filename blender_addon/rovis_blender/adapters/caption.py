@@ -2,6 +2,7 @@
 (an overlay, never rendered) or as a text object (rendered, exported)."""
 import json
 import os
+import sys
 
 import bpy
 from bpy.app.handlers import persistent
@@ -16,15 +17,13 @@ _overlay = None
 last_drawn = ""  # what the overlay drew last, for the GUI test
 
 
-# Blender 3.4's built-in font has no ă, ș, ț: "Bună" would read "Bun". DejaVu has them.
-FONT_FILES = ("/usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf", "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf")
-
-
 def romanian_font():
     """A font with the Romanian letters, packed into the .blend; None if this system has none."""
-    for path in FONT_FILES:
+    addon_folder = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    for path in logic.romanian_font_candidates(addon_folder, sys.platform, os.environ.get("WINDIR", "C:\\Windows")):
         if os.path.isfile(path):
-            font = bpy.data.fonts.load(path, check_existing=True)
+            # abspath: the system's own spelling (Blender for Windows under Wine is handed POSIX paths)
+            font = bpy.data.fonts.load(os.path.abspath(path), check_existing=True)
             if font.packed_file is None:
                 font.pack()
             return font

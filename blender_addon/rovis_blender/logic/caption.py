@@ -5,6 +5,30 @@ import math
 
 MODES = ("NONE", "WORD", "SYLLABLE")
 
+# Blender 3.4's built-in font has no ă, ș, ț: "Bună" would read "Bun". These have them: the
+# DejaVu Sans a release carries in fonts/, then the system's own, bold first.
+_SYSTEM_FONTS = {
+    "linux": ("/usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf", "/usr/share/fonts/TTF/DejaVuSans-Bold.ttf",
+              "/usr/share/fonts/dejavu-sans-fonts/DejaVuSans-Bold.ttf", "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"),
+    "darwin": ("/System/Library/Fonts/Supplemental/Arial Bold.ttf", "/Library/Fonts/Arial Bold.ttf",
+               "/System/Library/Fonts/Supplemental/Arial.ttf"),
+    "win32": ("segoeuib.ttf", "arialbd.ttf", "segoeui.ttf", "arial.ttf"),  # in %WINDIR%\Fonts
+}
+
+
+def romanian_font_candidates(addon_folder, sys_platform, windows_folder="C:\\Windows"):
+    """The font files to try for captions, in order, on the system `sys_platform` names."""
+    import ntpath
+    import posixpath
+
+    join = ntpath.join if sys_platform == "win32" else posixpath.join
+    bundled = [join(addon_folder, "fonts", "DejaVuSans-Bold.ttf")]
+    system = "linux" if sys_platform.startswith("linux") else sys_platform
+    found = _SYSTEM_FONTS.get(system, _SYSTEM_FONTS["linux"])
+    if system == "win32":
+        found = tuple(ntpath.join(windows_folder, "Fonts", name) for name in found)
+    return bundled + list(found)
+
 
 def caption_timeline(tracks, text, mode):
     """[(start, end, caption)] in seconds, from the tracks' timeline. Words are shown as

@@ -27,8 +27,13 @@ add_library(espeak-ng STATIC
   ${L}/phonemelist.c ${L}/readclause.c ${L}/setlengths.c ${L}/soundicon.c ${L}/spect.c ${L}/ssml.c
   ${L}/synthdata.c ${L}/synthesize.c ${L}/tr_languages.c ${L}/translate.c ${L}/translateword.c
   ${L}/voices.c ${L}/wavegen.c ${L}/speech.c ${L}/espeak_api.c ${L}/synth_mbrola.c ${L}/klatt.c
-  ${L}/sPlayer.c src/speechPlayer/src/frame.cpp src/speechPlayer/src/speechPlayer.cpp
+  ${L}/sPlayer.c $<TARGET_OBJECTS:speechplayer>)
+# speechPlayer's C++ apart: espeak-ng's compat headers #define toupper and tolower, which breaks
+# libc++'s <locale> (zig's builds).
+add_library(speechplayer OBJECT src/speechPlayer/src/frame.cpp src/speechPlayer/src/speechPlayer.cpp
   src/speechPlayer/src/speechWaveGenerator.cpp)
+target_include_directories(speechplayer PRIVATE src/speechPlayer/src)
+target_compile_options(speechplayer PRIVATE -w)
 target_include_directories(espeak-ng PRIVATE ${G} ${G}/include src/include src/include/compat
   src/ucd-tools/src/include src/speechPlayer/include ${L})
 # PATH_ESPEAK_DATA is only the last fallback: RoVis passes the folder beside its module.

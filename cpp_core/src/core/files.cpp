@@ -11,6 +11,7 @@
 #define WIN32_LEAN_AND_MEAN
 #include <windows.h>
 #else
+#include <dlfcn.h>
 #include <unistd.h>
 #endif
 
@@ -50,11 +51,27 @@ class Descriptor {
 
 // Where a path leads: a symlink's final target (which may not exist yet), else the path.
 fs::path destination_of(const fs::path& path) {
+#ifdef _WIN32
+  // MinGW's std::filesystem sees no symbolic links (it stats through them), so Windows is asked:
+  // a reparse point is opened through, and its handle names the file it reached.
+  const DWORD attributes = ::GetFileAttributesW(path.c_str());
+  if (attributes == INVALID_FILE_ATTRIBUTES || (attributes & FILE_ATTRIBUTE_REPARSE_POINT) == 0) return path;
+  const HANDLE target = ::CreateFileW(path.c_str(), 0, FILE_SHARE_READ | FILE_SHARE_WRITE | FILE_SHARE_DELETE, nullptr,
+                                      OPEN_EXISTING, FILE_FLAG_BACKUP_SEMANTICS, nullptr);
+  if (target == INVALID_HANDLE_VALUE)
+    throw Error("cannot write " + path.string() + ": its link cannot be followed (does what it names exist?)");
+  std::wstring name(32768, L'\0');
+  name.resize(::GetFinalPathNameByHandleW(target, name.data(), static_cast<DWORD>(name.size()), FILE_NAME_NORMALIZED));
+  ::CloseHandle(target);
+  if (name.empty()) throw Error("cannot write " + path.string() + ": its link cannot be followed");
+  return fs::path(name);
+#else
   std::error_code error;
   if (!fs::is_symlink(fs::symlink_status(path, error))) return path;
   const fs::path target = fs::weakly_canonical(path, error);
   if (error) throw Error("cannot write " + path.string() + ": its link cannot be followed (" + error.message() + ")");
   return target;
+#endif
 }
 
 // The system's side of write_file. Windows: the CRT's wide-character calls, in binary mode (no
@@ -250,6 +267,16 @@ std::string narrow_path(const fs::path& path) {
   }
   return narrow;
 }
+#else
+fs::path own_module_folder() {
+  Dl_info self{};
+  if (::dladdr(reinterpret_cast<const void*>(&own_module_folder), &self) == 0 || self.dli_fname == nullptr) return {};
+  std::error_code error;
+  const fs::path file = fs::canonical(self.dli_fname, error);  // a program's name may be relative
+  return error ? fs::path{} : file.parent_path();
+}
+
+std::string narrow_path(const fs::path& path) { return path.string(); }
 #endif
 
 }  // namespace rovis

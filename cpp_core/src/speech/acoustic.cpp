@@ -25,9 +25,7 @@
 #include "rovis/speech/features.hpp"
 #include "rovis/speech/landmarks.hpp"
 
-#ifdef _WIN32
 #include "rovis/core/files.hpp"
-#endif
 
 #ifndef ROVIS_ACOUSTIC_MODEL_DIR
 #define ROVIS_ACOUSTIC_MODEL_DIR ""
@@ -200,12 +198,11 @@ Seconds boundary(int frame) { return Seconds{frame * kFrame + kBoundaryOffset}; 
 
 }  // namespace
 
-#ifdef _WIN32
 namespace {
 
-// Windows builds carry the model with them, in acoustic-model/ beside this module (the .pyd in
-// rovis/, or rovis.exe): the build machine's ROVIS_ACOUSTIC_MODEL_DIR means nothing on a user's
-// machine. pocketsphinx opens its files by narrow names (files.hpp, narrow_path). Empty when
+// Releases carry the model with them, in acoustic-model/ beside this module (the Python module in
+// rovis/, or the rovis program): the build machine's ROVIS_ACOUSTIC_MODEL_DIR means nothing on a
+// user's machine. pocketsphinx opens its files by narrow names (files.hpp, narrow_path). Empty when
 // there is none.
 std::filesystem::path bundled_acoustic_model() {
   const std::filesystem::path model = own_module_folder() / "acoustic-model";
@@ -216,16 +213,13 @@ std::filesystem::path bundled_acoustic_model() {
 }
 
 }  // namespace
-#endif
 
 std::filesystem::path default_acoustic_model() {
   if (const char* chosen = std::getenv("ROVIS_ACOUSTIC_MODEL"); chosen != nullptr && *chosen != '\0') return chosen;
   const std::filesystem::path built = ROVIS_ACOUSTIC_MODEL_DIR;
   std::error_code ignored;
-#ifdef _WIN32
   if (built.empty() || !std::filesystem::exists(built / "mdef", ignored)) return bundled_acoustic_model();
-#endif
-  return !built.empty() && std::filesystem::exists(built / "mdef", ignored) ? built : std::filesystem::path{};
+  return built;
 }
 
 std::vector<std::string> acoustic_pronunciations(const Utterance& u) {

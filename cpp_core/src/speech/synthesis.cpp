@@ -18,13 +18,16 @@
 #include "rovis/core/limits.hpp"
 #include "rovis/text/normalize.hpp"
 
-#if defined(_WIN32)
 #include <cstdlib>
 #include <filesystem>
 
 #include "rovis/core/files.hpp"
-#else
+// Forking Blender on macOS (a threaded Cocoa process) and going on in the child without exec is
+// outside what macOS promises, so there each synthesis runs in this process, as on Windows.
+#if !defined(_WIN32) && !defined(__APPLE__)
 #define ROVIS_SYNTHESIS_IN_A_CHILD 1
+#endif
+#ifndef _WIN32
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -60,10 +63,9 @@ std::mutex& espeak_lock() {
   return lock;
 }
 
-#ifdef _WIN32
-// The folder holding espeak-ng-data beside this module (the .pyd or the .exe), so that a Windows
-// build can carry its data with it: "" when there is none or ESPEAK_DATA_PATH is set (espeak-ng's
-// own lookup: the argument, ESPEAK_DATA_PATH, the registry).
+// The folder holding espeak-ng-data beside this module (the Python module or the program), so that
+// a release can carry its data with it: "" when there is none or ESPEAK_DATA_PATH is set
+// (espeak-ng's own lookup: the argument, ESPEAK_DATA_PATH, then the path built in, or the registry).
 std::string bundled_espeak_data() {
   if (const char* set = std::getenv("ESPEAK_DATA_PATH"); set != nullptr && *set != '\0') return {};
   const std::filesystem::path folder = own_module_folder();
@@ -71,7 +73,6 @@ std::string bundled_espeak_data() {
   if (folder.empty() || !std::filesystem::exists(folder / "espeak-ng-data" / "phontab", error)) return {};
   return narrow_path(folder);
 }
-#endif
 
 // Started once: espeak_Terminate waits forever in synchronous mode (espeak-ng 1.51), so the
 // library cannot be restarted. The voice list is read here too, once: it is no part of the
@@ -79,12 +80,8 @@ std::string bundled_espeak_data() {
 // held. Returns the sample rate.
 int start_espeak() {
   static const int rate = [] {
-#ifdef _WIN32
     const std::string data = bundled_espeak_data();
     const int r = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, data.empty() ? nullptr : data.c_str(),
-#else
-    const int r = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, nullptr,
-#endif
                                     espeakINITIALIZE_PHONEME_EVENTS | espeakINITIALIZE_PHONEME_IPA | espeakINITIALIZE_DONT_EXIT);
     if (r > 0) {
       espeak_SetSynthCallback(collect);
@@ -92,12 +89,10 @@ int start_espeak() {
     }
     return r;
   }();
-#ifdef _WIN32
-  // The Windows build carries its data: name that folder, not a Debian package.
-  if (rate <= 0) throw Error("espeak-ng cannot start: is espeak-ng-data (with phontab) beside the rovis module, or ESPEAK_DATA_PATH set?");
-#else
-  if (rate <= 0) throw Error("espeak-ng cannot start: is its data installed (Debian package espeak-ng-data)?");
-#endif
+  if (rate <= 0)
+    throw Error(
+        "espeak-ng cannot start: is espeak-ng-data (with phontab) beside the rovis module, ESPEAK_DATA_PATH set, "
+        "or the system's espeak-ng data installed (Debian package espeak-ng-data)?");
   return rate;
 }
 
@@ -284,7 +279,7 @@ std::optional<Said> say_in_a_child(const std::string& text, const VoiceSettings&
 // outside it can reset (the pitch flutter's phase and the roughness cycle, statics in wavegen.c;
 // a stale lead-in pause in phonemelist.c, fixed in 1.52), which made a later call up to a few
 // hundred samples longer and its events up to 17 ms later (docs/audio.md). So on POSIX each
-// synthesis runs in a child process. Where there is no fork (Windows, for now) or none could be
+// synthesis runs in a child process. Where there is no fork (Windows) or none should be (macOS), or none could be
 // started, it runs in this process, and the calls after that one may differ slightly again.
 // Call after start_espeak().
 Said synthesize_afresh(const std::string& text, const VoiceSettings& voice, Collected& into) {

@@ -49,14 +49,12 @@ class Spill {
   std::size_t size_ = 0;
 };
 
-#ifdef _WIN32
-// The folder of the binary that holds RoVis's code (the .pyd, or rovis.exe): a Windows build
-// carries its data beside it. Empty if Windows cannot say.
+// The folder of the binary that holds RoVis's code (the Python module, or the rovis program): a
+// release carries its data beside it (docs/platforms.md). Empty if the system cannot say.
 std::filesystem::path own_module_folder();
-// `path` spelled for C libraries that open files by narrow names in the ANSI code page
-// (espeak-ng, pocketsphinx): its 8.3 short name, which is ASCII; else its ANSI form; "" when
-// neither can spell it.
+// `path` spelled for C libraries that open files by narrow names (espeak-ng, pocketsphinx). On
+// Windows, in the ANSI code page: its 8.3 short name, which is ASCII; else its ANSI form; "" when
+// neither can spell it. Elsewhere names are bytes, and this is the path itself.
 std::string narrow_path(const std::filesystem::path& path);
-#endif
 
 }  // namespace rovis

@@ -1,9 +1,14 @@
-"""The Windows build of the `rovis` package as a user of the add-on meets it, run by the Windows
-CPython (under Wine: tests/windows/run_wine_lane). No pytest there: every test_* function below is
-run, each failure is printed with its traceback, and the exit status is the number of failures.
+"""A release build of the `rovis` package as a user of the add-on meets it, run by the Python the
+module is for: the Windows CPython under Wine (tests/windows/run_wine_lane), or a CPython 3.11 or
+3.13 on Linux (tests/release/run_linux_lane). No pytest there (the Windows Python has none): every
+test_* function below is run, each failure is printed with its traceback, and the exit status is
+the number of failures.
 
 ROVIS_PACKAGE_PARENT is the folder holding the unpacked `rovis/` package (the add-on's
 rovis_blender/), which carries its own espeak-ng-data and acoustic-model: nothing is set up for it.
+ROVIS_MODULE_SUFFIX is the file name ending the module loaded must have (".cp311-win_amd64.pyd").
+ROVIS_WITHOUT_NUMPY=1 runs, where numpy cannot be had, only the tests that need none: Wine 8 runs
+no numpy for CPython 3.13 (numpy 2.x calls ucrtbase.crealf, which Wine 8 lacks).
 """
 import json
 import os
@@ -13,7 +18,12 @@ import tempfile
 import traceback
 import wave
 
-import numpy as np
+try:
+    import numpy as np
+except ImportError:
+    if os.environ.get("ROVIS_WITHOUT_NUMPY") != "1":
+        raise
+    np = None
 
 sys.path.insert(0, os.environ["ROVIS_PACKAGE_PARENT"])
 import rovis  # noqa: E402
@@ -22,10 +32,18 @@ OUT = tempfile.mkdtemp(prefix="rovis-wine-")
 TEXT = "Bună ziua, copii."
 
 
-def test_the_module_is_the_windows_build_inside_the_package():
-    assert sys.platform == "win32", sys.platform
+def needs_numpy(test):
+    test.needs_numpy = True
+    return test
+
+
+def test_the_module_is_the_release_build_inside_the_package():
+    suffix = os.environ["ROVIS_MODULE_SUFFIX"]
+    assert sys.platform == ("win32" if suffix.endswith(".pyd") else "darwin" if "darwin" in suffix else "linux"), sys.platform
+    assert suffix.startswith(f".cp{sys.version_info[0]}{sys.version_info[1]}") or \
+        suffix.startswith(f".cpython-{sys.version_info[0]}{sys.version_info[1]}"), (suffix, sys.version)
     assert rovis.__file__.startswith(os.environ["ROVIS_PACKAGE_PARENT"]), rovis.__file__
-    assert rovis._rovis.__file__.endswith(".cp311-win_amd64.pyd"), rovis._rovis.__file__
+    assert rovis._rovis.__file__.endswith(suffix), rovis._rovis.__file__
     assert rovis.__version__.count(".") == 2
     for name in ("espeak-ng-data", "acoustic-model"):
         assert os.path.isdir(os.path.join(os.path.dirname(rovis.__file__), name)), name
@@ -53,6 +71,12 @@ def test_input_errors_name_line_and_column():
         raise AssertionError("no InputError for an unknown tag")
 
 
+def test_animate_gives_the_timeline_without_numpy():
+    tracks = rovis.animate("Bună ziua! Ce mai faci?")
+    assert 1.0 < tracks.duration < 5.0, tracks.duration
+    assert "viseme.p_b_m" in tracks.channels, tracks.channels  # the b of "Bună"
+
+
 def bezier_value(k0, k1, t):
     """The value at time t of the Bezier segment between key rows k0 and k1 (time, value, left
     handle time, value, right handle time, value), as Blender evaluates an F-curve."""
@@ -66,6 +90,7 @@ def bezier_value(k0, k1, t):
     return (1 - u) ** 3 * p0[1] + 3 * (1 - u) ** 2 * u * p1[1] + 3 * (1 - u) * u * u * p2[1] + u ** 3 * p3[1]
 
 
+@needs_numpy
 def test_animate_sample_and_keys():
     tracks = rovis.animate("<vesel> Bună ziua! Ce mai faci? <vesel>")
     assert 1.0 < tracks.duration < 5.0, tracks.duration
@@ -92,6 +117,7 @@ def test_animate_sample_and_keys():
                 assert error <= tolerance + 1e-4, (channel, frame / fps, error)
 
 
+@needs_numpy
 def test_speak_gives_samples_and_phoneme_events():
     samples, rate, timing = rovis.speak(TEXT, voice="ro")
     assert rate == 22050 and samples.dtype == np.float32 and samples.ndim == 1
@@ -105,6 +131,7 @@ def test_speak_gives_samples_and_phoneme_events():
     assert len(other) > 0 and not (len(other) == len(samples) and np.array_equal(other, samples))
 
 
+@needs_numpy
 def test_write_wav_and_read_it_back():
     samples, rate, _ = rovis.speak("Bună ziua", voice="ro")
     folder = os.path.join(OUT, "wav")
@@ -127,6 +154,7 @@ def check_alignment(timing, duration):
     assert all(e0 <= s1 + 1e-9 for (_, e0), (s1, _) in zip(ends, ends[1:])), ends
 
 
+@needs_numpy
 def test_align_warp_and_acoustic_place_words_in_order_within_the_clip():
     samples, rate, truth = rovis.speak(TEXT, voice="ro+m3")
     duration = len(samples) / rate
@@ -141,6 +169,7 @@ def test_align_warp_and_acoustic_place_words_in_order_within_the_clip():
         assert '"method":"acoustic"' in acoustic.to_json().replace(" ", "").replace("\n", "")
 
 
+@needs_numpy
 def test_circular_keys_write_a_pc2_of_the_expected_size():
     basis = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]], np.float32)
     targets = np.array([basis + [0, 0, 0.5]], np.float32)
@@ -159,9 +188,12 @@ def test_circular_keys_write_a_pc2_of_the_expected_size():
 
 
 if __name__ == "__main__":
-    print(sys.version, "numpy", np.__version__, "rovis", rovis.__version__, "from", rovis.__file__)
+    print(sys.version, "numpy", np.__version__ if np else "(none)", "rovis", rovis.__version__, "from", rovis.__file__)
     failed = 0
     for name, test in [(n, f) for n, f in list(globals().items()) if n.startswith("test_")]:
+        if np is None and getattr(test, "needs_numpy", False):
+            print("SKIP", name, "(needs numpy)")
+            continue
         try:
             test()
             print("PASS", name)
