@@ -223,7 +223,12 @@ def test_a_bake_writes_through_a_link_and_keeps_the_caches_mode(api, tmp_path):
     shared.write_bytes(b"old")
     shared.chmod(0o640)
     link = tmp_path / "head.pc2"
-    link.symlink_to(shared)
+    try:
+        link.symlink_to(shared)
+    except OSError:  # Windows without the privilege to make links
+        pass
+    if not link.is_symlink():  # Wine 8 reports success and makes none
+        pytest.skip("this system makes no symbolic links")
     summary = api.bake_circular(head, str(link), 1, 5)
     assert link.is_symlink() and os.path.samefile(link, shared), "the link stays"
     assert shared.stat().st_size == summary["bytes"] == 32 + 5 * len(head.data.vertices) * 12
