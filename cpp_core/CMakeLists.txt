@@ -16,7 +16,33 @@ rovis_stage_library(core SOURCES src/core/error.cpp src/core/files.cpp src/core/
   PRIVATE_LINKS utf8proc::utf8proc ${CMAKE_DL_LIBS})  # dladdr finds the module's folder (files.hpp)
 target_compile_definitions(rovis_core PRIVATE ROVIS_VERSION_STRING="${PROJECT_VERSION}")
 file(GLOB ROVIS_DATA_FILES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/data/*.tsv")
-rovis_embed_data(TARGET rovis_core FILES ${ROVIS_DATA_FILES})
+# The fourth-conjugation verbs' infinitives, derived at build time from Debian's hunspell-ro
+# dictionary by cmake/hunspell_verbs.py (cpp_core/data/README.md: how, and its licence). The list
+# is written in the build tree, never in git. Cross builds run the build machine's python3 on
+# the build machine's dictionary: the list is data, the same for every platform.
+set(ROVIS_HUNSPELL_RO_DIC "/usr/share/hunspell/ro_RO.dic" CACHE FILEPATH
+    "hunspell-ro's Romanian dictionary (its .aff beside it), from which the build derives its verb list")
+get_filename_component(ROVIS_HUNSPELL_RO_DIR "${ROVIS_HUNSPELL_RO_DIC}" DIRECTORY)
+get_filename_component(ROVIS_HUNSPELL_RO_NAME "${ROVIS_HUNSPELL_RO_DIC}" NAME_WE)
+set(ROVIS_HUNSPELL_RO_AFF "${ROVIS_HUNSPELL_RO_DIR}/${ROVIS_HUNSPELL_RO_NAME}.aff")
+if(NOT EXISTS "${ROVIS_HUNSPELL_RO_DIC}" OR NOT EXISTS "${ROVIS_HUNSPELL_RO_AFF}")
+  message(FATAL_ERROR "RoVis derives its Romanian verb list from hunspell-ro's dictionary, and "
+    "${ROVIS_HUNSPELL_RO_DIC} or ${ROVIS_HUNSPELL_RO_AFF} is missing. Install it (Debian: "
+    "apt-get install hunspell-ro; scripts/bootstrap does) or give -DROVIS_HUNSPELL_RO_DIC=/path/to/ro_RO.dic "
+    "(cpp_core/data/README.md).")
+endif()
+find_program(ROVIS_DATA_PYTHON NAMES python3 python DOC "The build machine's Python 3, which derives the verb list")
+if(NOT ROVIS_DATA_PYTHON)
+  message(FATAL_ERROR "RoVis needs python3 on the build machine to derive its verb list from hunspell-ro")
+endif()
+set(ROVIS_HUNSPELL_VERBS "${CMAKE_CURRENT_BINARY_DIR}/generated/hunspell_verbs.tsv")
+add_custom_command(OUTPUT "${ROVIS_HUNSPELL_VERBS}"
+  COMMAND "${CMAKE_COMMAND}" -E make_directory "${CMAKE_CURRENT_BINARY_DIR}/generated"
+  COMMAND "${ROVIS_DATA_PYTHON}" "${PROJECT_SOURCE_DIR}/cmake/hunspell_verbs.py"
+          "${ROVIS_HUNSPELL_RO_DIC}" "${ROVIS_HUNSPELL_RO_AFF}" "${ROVIS_HUNSPELL_VERBS}"
+  DEPENDS "${ROVIS_HUNSPELL_RO_DIC}" "${ROVIS_HUNSPELL_RO_AFF}" "${PROJECT_SOURCE_DIR}/cmake/hunspell_verbs.py"
+  COMMENT "Deriving hunspell_verbs.tsv from ${ROVIS_HUNSPELL_RO_DIC}" VERBATIM)
+rovis_embed_data(TARGET rovis_core FILES ${ROVIS_DATA_FILES} "${ROVIS_HUNSPELL_VERBS}")
 
 rovis_stage_library(text SOURCES src/text/normalize.cpp src/text/markup.cpp src/text/numbers.cpp
   LINKS rovis::core PRIVATE_LINKS utf8proc::utf8proc)

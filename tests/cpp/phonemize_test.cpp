@@ -55,6 +55,7 @@ const WordCase kPaperWords[] = {
     {"stupi", "stupi", "s t u pʲ", "paper: plural final -i"},
     {"mori", "mori", "m o rʲ", "paper: plural final -i"},
     {"cașalot", "ca-șa-lot", "k a ʃ a l o t", "paper: o is a full vowel here, unlike leoaică"},
+    {"chiar", "chiar", "c j a r", "paper: the i of chi before a vowel is [j], not silent (WikiPron [kjar]; ch before i is c)"},
     {"leoaică", "le-oai-că", "l e o̯ a j k ə", "paper: the triphthong oai with semivowel o̯ before a"},
     {"ghem", "ghem", "ɟ e m", "paper: gh before e is the palatal [ɟ]"},
     {"cerc", "cerc", "tʃ e r k", "paper: c before e is [tʃ], before a consonant [k]"},
@@ -79,7 +80,7 @@ INSTANTIATE_TEST_SUITE_P(PaperWords, Phonemize, testing::ValuesIn(kPaperWords));
 const WordCase kGroups[] = {
     {"ceas", "ceas", "tʃ e̯ a s", "ce before a: the e is the semivowel of ea"},
     {"ciudat", "ciu-dat", "tʃ u d a t", "ci before u: the i is silent"},
-    {"ghiocel", "ghio-cel", "ɟ o tʃ e l", "ghi before o: the i is silent"},
+    {"ghiocel", "ghio-cel", "ɟ j o tʃ e l", "ghi before o: the i is [j]; only ci gi have a silent i"},
     {"ochean", "o-chean", "o c e̯ a n", "che before a"},
     {"faci", "faci", "f a tʃʲ", "final ci after a vowel: [tʃʲ]"},
     {"mergi", "mergi", "m e r dʒʲ", "final gi: [dʒʲ]"},
@@ -168,6 +169,69 @@ const WordCase kClusters[] = {
     {"handbalist", "hand-ba-list", "h a n d b a l i s t", "ndb splits nd-b"},
 };
 INSTANTIATE_TEST_SUITE_P(Clusters, Phonemize, testing::ValuesIn(kClusters));
+
+// chi and ghi before a vowel: the i is spoken, [j] in a diphthong and a vowel in hiatus; ci and gi
+// before a o u keep their silent i.
+const WordCase kChiGhi[] = {
+    {"ghiont", "ghiont", "ɟ j o n t", "ghi + o: the diphthong io, [j]"},
+    {"maghiar", "ma-ghiar", "m a ɟ j a r", "ghi + a after a vowel: [j], the syllable starts at gh"},
+    {"neghiob", "ne-ghiob", "n e ɟ j o b", "ghi + o inside a word: [j] (the learned i-o hiatus does not apply after gh)"},
+    {"ochiul", "o-chiul", "o c j u l", "chi + u inside a word: rising iu, [ju]"},
+    {"chiuvetă", "chiu-ve-tă", "c j u v e t ə", "chi + u before a consonant: rising iu"},
+    {"chiu", "chiu", "c i w", "a final chiu keeps the falling iu [iw], like abagiu"},
+    {"chiot", "chi-ot", "c i o t", "syllable_rules ^chí-ot: hiatus, the i a full vowel"},
+    {"schior", "schi-or", "s c i o r", "syllable_rules ^schí-V: the stem schi keeps its vowel"},
+    {"chiui", "chi-u-i", "c i u i", "syllable_rules ^chí-ui and the verb list: both i are vowels"},
+    {"unghie", "un-ghi-e", "u n ɟ i e", "DOOM un-ghi-e: final -ie after a consonant is hiatus (WikiPron's [j] loses to DOOM)"},
+    {"ciob cioc", "ciob cioc", "tʃ o b tʃ o k", "ci before o: the i stays silent"},
+};
+INSTANTIATE_TEST_SUITE_P(ChiGhi, Phonemize, testing::ValuesIn(kChiGhi));
+
+// Final -i in a word that stands alone: a verb of the lexicon (verbs.tsv, and hunspell_verbs.tsv
+// that the build derives from hunspell-ro) is its infinitive, with a full final i; other words,
+// and verbs whose spelling is also a plural, end in [ʲ].
+const WordCase kLoneInfinitives[] = {
+    {"găti", "gă-ti", "ɡ ə t i", "hunspell-ro flag I (gătesc): a lone verb is its infinitive"},
+    {"îndrăgosti", "în-dră-gos-ti", "ɨ n d r ə ɡ o s t i", "flag I (îndrăgostesc) after a cluster st"},
+    {"sprijini", "spri-ji-ni", "s p r i ʒ i n i", "verbs.tsv: no -esc present (sprijin), so not in hunspell-ro's flag I"},
+    {"urmări", "ur-mă-ri", "u r m ə r i", "verbs.tsv: also the plural of urmare, but a lone word is a citation form"},
+    {"zgâlțâi", "zgâl-țâ-i", "z ɡ ɨ l ts ɨ i", "flag I, stem in a vowel: âi splits, the i a stressed vowel"},
+    {"lupi", "lupi", "l u pʲ", "the paper's plural: hunspell-ro's rare verb a lupi is left out, lupi is also the plural of lup"},
+    {"pomi", "pomi", "p o mʲ", "not a verb: the plural's [ʲ]"},
+    {"sclavi", "sclavi", "s k l a vʲ", "not a verb: [ʲ] after v; the old -vi rule made it a vowel"},
+    {"corbi", "corbi", "k o r bʲ", "plural after the cluster rb: [ʲ] (only obstruent + l r make a vowel)"},
+    {"nădejdi", "nă-dejdi", "n ə d e ʒ dʲ", "plural after the cluster jd: [ʲ]"},
+    {"voi", "voi", "v o j", "the pronoun: hunspell-ro's verb a voi is left out, the dictionary also lists voi itself"},
+};
+INSTANTIATE_TEST_SUITE_P(LoneInfinitives, Phonemize, testing::ValuesIn(kLoneInfinitives));
+
+// In running text the words before decide (infinitive_markers.tsv); a verb's -Vi ending is
+// hiatus everywhere, since no plural is spelled so.
+const WordCase kInfinitivesInText[] = {
+    {"voi găti", "voi gă-ti", "v o j ɡ ə t i", "after the future auxiliary voi: an infinitive; voi itself stays one syllable"},
+    {"a sprijini", "a spri-ji-ni", "a s p r i ʒ i n i", "after the particle a"},
+    {"pomi și sclavi", "pomi și sclavi", "p o mʲ ʃ i s k l a vʲ", "plurals in text keep [ʲ]"},
+    {"ei bănuiau că bănui", "ei bă-nu-iau că bă-nu-i", "j e j b ə n u j a w k ə b ə n u i", "a verb in -ui: hiatus u-i in any text"},
+};
+INSTANTIATE_TEST_SUITE_P(InfinitivesInText, Phonemize, testing::ValuesIn(kInfinitivesInText));
+
+// Diphthongs that DOOM keeps whole where the general rules would split them.
+const WordCase kKeptDiphthongs[] = {
+    {"scuipat", "scui-pat", "s k u j p a t", "syllable_rules ^scui̯p: unstressed ui stays before a consonant"},
+    {"măicuță", "măi-cu-ță", "m ə j k u ts ə", "syllable_rules măi̯c: from maică, ăi stays"},
+    {"amărui", "a-mă-rui", "a m ə r u j", "an adjective in -ui, not in the verb lists: final ui is one syllable"},
+    {"gălbui", "găl-bui", "ɡ ə l b u j", "adjective in -ui: the falling diphthong"},
+    {"bănui", "bă-nu-i", "b ə n u i", "a verb of the lexicon in -ui: hiatus"},
+    {"preaplin", "prea-plin", "p r e̯ a p l i n", "syllable_rules ^pre̯apl: prea in a compound keeps e̯a over the prefix rule pre-a"},
+    {"preaînalt", "prea-î-nalt", "p r e̯ a ɨ n a l t", "prea + înalt: e̯a, then hiatus a-î"},
+    {"preambul", "pre-am-bul", "p r e a m b u l", "the prefix pre- before a stays hiatus"},
+    {"reavăn", "rea-văn", "r e̯ a v ə n", "the ^re-aC rule leaves v out: rea-văn"},
+    {"real", "re-al", "r e a l", "the prefix rule re-aC still splits real"},
+    {"leopăi", "leo-pă-i", "l e̯ o p ə i", "syllable_rules ^le̯opă: the native leopăi keeps e̯o; a verb in -ăi"},
+    {"leopard", "le-o-pard", "l e o p a r d", "the loan leopard is hiatus"},
+    {"geologie", "ge-o-lo-gi-e", "dʒ e o l o dʒ i e", "the learned geo- is hiatus: e̯o is a group only where a rule marks it"},
+};
+INSTANTIATE_TEST_SUITE_P(KeptDiphthongs, Phonemize, testing::ValuesIn(kKeptDiphthongs));
 
 // Whole words from words.tsv.
 const WordCase kWords[] = {

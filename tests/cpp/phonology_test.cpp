@@ -50,15 +50,37 @@ TEST(LetterClassTable, RomanianTableHasAllRomanianLetters) {
 
 TEST(LetterClassTable, BadRowsNameFileAndLine) {
   try {
-    LetterClassTable::parse("a\tvowel\n# comment\nb\tconsonnant\n", "letters.tsv");
+    LetterClassTable::parse("a\tvowel\ta\t-\t-\n# comment\nb\tconsonnant\tb\t-\t-\n", "letters.tsv");
     FAIL() << "expected DataError";
   } catch (const DataError& e) {
     EXPECT_EQ(e.file(), "letters.tsv");
     EXPECT_EQ(e.line(), 3u);
   }
-  EXPECT_THROW(LetterClassTable::parse("A\tvowel\n", "x"), DataError);        // must be lower case
-  EXPECT_THROW(LetterClassTable::parse("ab\tvowel\n", "x"), DataError);       // one letter only
-  EXPECT_THROW(LetterClassTable::parse("a\tvowel\na\tvowel\n", "x"), DataError);  // duplicate
+  EXPECT_THROW(LetterClassTable::parse("A\tvowel\ta\t-\t-\n", "x"), DataError);                     // must be lower case
+  EXPECT_THROW(LetterClassTable::parse("ab\tvowel\ta\t-\t-\n", "x"), DataError);                    // one letter only
+  EXPECT_THROW(LetterClassTable::parse("a\tvowel\ta\t-\t-\na\tvowel\ta\t-\t-\n", "x"), DataError);  // duplicate
+  EXPECT_THROW(LetterClassTable::parse("a\tvowel\n", "x"), DataError);                                // the sounds are required
+  EXPECT_THROW(LetterClassTable::parse("a\tvowel\t-\t-\t-\n", "x"), DataError);                    // every letter has an ipa
+  EXPECT_THROW(LetterClassTable::parse("b\tconsonant\tb\tj\t-\n", "x"), DataError);                // no consonant semivowel
+  EXPECT_THROW(LetterClassTable::parse("cx\tdigraph\t-\t-\tc\n", "x"), DataError);                 // a digraph ends in h
+  try {  // a digraph needs its first letter's own row; the error names the digraph's line
+    LetterClassTable::parse("# ch without c\nch\tdigraph\t-\t-\tc\n", "letters.tsv");
+    FAIL() << "expected DataError";
+  } catch (const DataError& e) {
+    EXPECT_EQ(e.line(), 2u);
+  }
+}
+
+// letters.tsv is parsed once: the phonemizer reads its sounds from this table.
+TEST(LetterClassTable, CarriesEachLettersSounds) {
+  const auto& table = LetterClassTable::romanian();
+  EXPECT_EQ(table.letters().at(U'c').ipa, "k");
+  EXPECT_EQ(table.letters().at(U'c').before_e_i, "tʃ");
+  EXPECT_EQ(table.letters().at(U'e').semivowel, "e̯");
+  EXPECT_TRUE(table.letters().at(U'a').semivowel.empty()) << "a is never a semivowel";
+  ASSERT_EQ(table.digraphs().count(U'g'), 1u);
+  EXPECT_EQ(table.digraphs().at(U'g'), "ɟ") << "gh before e/i";
+  EXPECT_EQ(table.classify(U'h'), LetterClass::Consonant) << "the digraph row does not reclass h";
 }
 
 }  // namespace

@@ -2,7 +2,9 @@
 //   1. syllable rules mark forced breaks and forced nuclei (syllable_rules.tsv, written accents);
 //   2. consonant units: ch gh before e/i, c g before e/i, x; the e/i after them is silent before
 //      a o u (letters.tsv);
-//   3. a final i after a consonant is non-syllabic [ʲ] when the word has another vowel;
+//   3. a final i after a consonant is non-syllabic [ʲ] when the word has another vowel, unless
+//      the word is a verb's infinitive (verbs.tsv, hunspell_verbs.tsv) standing alone or after a
+//      word of infinitive_markers.tsv;
 //   4. each run of vowel letters splits into syllable nuclei with diphthongs.tsv;
 //   5. consonants between nuclei split by DOOM's rules (consonant_groups.tsv);
 //   6. phonemes are emitted with their classes, syllables and spans.
@@ -16,6 +18,7 @@
 
 #include "rovis/core/error.hpp"
 #include "rovis/core/tsv.hpp"
+#include "rovis/phonology/letter_classes.hpp"
 
 namespace rovis {
 namespace {
@@ -35,6 +38,7 @@ struct Group {  // diphthongs.tsv
   std::array<Role, 3> roles{};
   bool falling = false;  // ends with a semivowel
   bool splits_before_consonant = false;
+  bool only_when_marked = false;  // a group only where syllable_rules.tsv marks its semivowel
 };
 
 struct WordException {  // words.tsv
@@ -75,6 +79,8 @@ class Tables {
       longest_marker_ = std::max(longest_marker_, marker.size());
       infinitive_markers_.insert(marker);
     }
+    load_verbs("verbs.tsv");
+    load_verbs("hunspell_verbs.tsv");
     for (const auto& [word, e] : words_) {
       if (word[0] < kFlat) word_first_[word[0]] = true;
       longest_word_ = std::max(longest_word_, word.size());
@@ -129,6 +135,11 @@ class Tables {
     if (found != interned_.end()) return *found;
     return *interned_.insert(std::string(s)).first;
   }
+  // An infinitive in -i of verbs.tsv or hunspell_verbs.tsv: its final i is a vowel (găti, bănui).
+  bool is_verb(std::u32string_view w) const {
+    if (w.size() < 2 || w.back() != U'i') return false;
+    return verbs_.count(std::u32string(w)) != 0;
+  }
   bool is_infinitive_marker(std::u32string_view w) const {
     if (w.empty() || w.size() > longest_marker_ || (w[0] < kFlat && !marker_first_[w[0]])) return false;
     return infinitive_markers_.count(std::u32string(w)) != 0;
@@ -145,38 +156,31 @@ class Tables {
   }
 
  private:
+  // letters.tsv is parsed once, by LetterClassTable (letter_classes.cpp); its sounds are interned here.
   void load_letters() {
-    constexpr std::string_view file = "letters.tsv";
-    for (const auto& row : parse_tsv(require_embedded_file(file))) {
-      if (row.fields.size() != 5) throw DataError(file, row.line, "expected: letter, class, ipa, semivowel_ipa, ipa_before_e_i");
-      const std::u32string letter = to_codes(row.fields[0]);
-      auto field = [&](std::size_t i) { return row.fields[i] == "-" ? std::string_view{} : intern(row.fields[i]); };
-      if (row.fields[1] == "digraph") {
-        if (letter.size() != 2 || letter[1] != U'h') throw DataError(file, row.line, "a digraph is a letter followed by h");
-        digraphs_[letter[0]] = field(4);
-        continue;
-      }
-      if (letter.size() != 1) throw DataError(file, row.line, "a letter row holds one letter");
+    const LetterClassTable& table = LetterClassTable::romanian();
+    for (const auto& [c, entry] : table.letters()) {
       LetterSound sound;
-      if (row.fields[1] == "vowel") sound.vowel = true;
-      else if (row.fields[1] != "consonant") throw DataError(file, row.line, "class is vowel, consonant or digraph");
-      sound.ipa = field(2);
-      sound.semivowel = field(3);
-      sound.before_front = field(4);
-      if (sound.ipa.empty()) throw DataError(file, row.line, "every letter needs an ipa");
+      sound.vowel = entry.letter_class == LetterClass::Vowel;
+      sound.ipa = intern(entry.ipa);
+      if (!entry.semivowel.empty()) sound.semivowel = intern(entry.semivowel);
+      if (!entry.before_e_i.empty()) sound.before_front = intern(entry.before_e_i);
       if (!sound.vowel) palatalized_[sound.ipa] = intern(std::string(sound.ipa) + "ʲ");
-      letters_[letter[0]] = sound;
+      letters_[c] = sound;
     }
-    for (const auto& [first, ipa] : digraphs_) palatalized_[ipa] = intern(std::string(ipa) + "ʲ");
+    for (const auto& [first, ipa] : table.digraphs()) {
+      digraphs_[first] = intern(ipa);
+      palatalized_[digraphs_[first]] = intern(ipa + "ʲ");
+    }
     for (std::string_view s : {"tʃ", "dʒ", "k", "s", "ɡ", "z"}) palatalized_[intern(s)] = intern(std::string(s) + "ʲ");
   }
 
   void load_groups() {
     constexpr std::string_view file = "diphthongs.tsv";
     for (const auto& row : parse_tsv(require_embedded_file(file))) {
-      if (row.fields.size() != 2 && row.fields.size() != 3) throw DataError(file, row.line, "expected: letters, pattern [, before_consonant]");
-      if (row.fields.size() == 3 && row.fields[2] != "one" && row.fields[2] != "two")
-        throw DataError(file, row.line, "before_consonant is 'one' or 'two'");
+      if (row.fields.size() != 2 && row.fields.size() != 3) throw DataError(file, row.line, "expected: letters, pattern [, use]");
+      if (row.fields.size() == 3 && row.fields[2] != "one" && row.fields[2] != "two" && row.fields[2] != "marked")
+        throw DataError(file, row.line, "the third field is 'one', 'two' or 'marked'");
       Group g;
       g.letters = to_codes(row.fields[0]);
       const std::string_view pattern = row.fields[1];
@@ -192,6 +196,7 @@ class Tables {
       if (nuclei != 1) throw DataError(file, row.line, "a group has exactly one nucleus V");
       g.falling = g.roles[pattern.size() - 1] == Role::Semivowel;
       g.splits_before_consonant = row.fields.size() == 3 && row.fields[2] == "two";
+      g.only_when_marked = row.fields.size() == 3 && row.fields[2] == "marked";
       groups_[g.letters[0]].push_back(g);
     }
   }
@@ -292,6 +297,19 @@ class Tables {
     }
   }
 
+  // One infinitive per line, ending in i: the project's verbs.tsv and the list the build derives
+  // from hunspell-ro (cmake/hunspell_verbs.cmake).
+  void load_verbs(std::string_view file) {
+    for (const auto& row : parse_tsv(require_embedded_file(file))) {
+      if (row.fields.size() != 1) throw DataError(file, row.line, "one verb per line");
+      std::u32string verb = to_codes(row.fields[0]);
+      if (verb.size() < 2 || verb.back() != U'i') throw DataError(file, row.line, "an infinitive in -i");
+      for (char32_t c : verb)
+        if (letter(c) == nullptr) throw DataError(file, row.line, "'" + std::string(row.fields[0]) + "' has a letter that is not Romanian");
+      verbs_.insert(std::move(verb));
+    }
+  }
+
   void load_consonant_groups() {
     constexpr std::string_view file = "consonant_groups.tsv";
     for (const auto& row : parse_tsv(require_embedded_file(file))) {
@@ -328,6 +346,7 @@ class Tables {
   std::unordered_set<std::string> interned_;
   std::unordered_map<std::u32string, WordException> words_;
   std::unordered_set<std::u32string> infinitive_markers_;
+  std::unordered_set<std::u32string> verbs_;
   std::array<bool, kFlat> word_first_{}, marker_first_{};
   std::size_t longest_word_ = 0, longest_marker_ = 0;
   std::unordered_map<std::string_view, std::string_view> palatalized_;
@@ -360,8 +379,9 @@ class WordPhonemizer {
   explicit WordPhonemizer(Tables& t) : t_(t) {}
 
   // `after_a`: the previous word marks an infinitive (a citi, voi vorbi; infinitive_markers.tsv).
+  // `lone`: the word is the whole text, where a verb of the lexicon is read as its infinitive.
   void run(Utterance& u, std::uint32_t word_index, std::u32string_view w, const std::uint8_t* flags,
-           const Span* spans, std::uint32_t letters_offset, bool after_a) {
+           const Span* spans, std::uint32_t letters_offset, bool after_a, bool lone) {
     after_infinitive_particle_ = after_a;
     if (const WordException* e = t_.word_exception(w)) {
       emit_exception(u, word_index, *e, spans, letters_offset, static_cast<std::uint32_t>(w.size()));
@@ -381,6 +401,7 @@ class WordPhonemizer {
       vowel_[i] = t_.is_vowel(w[i]);
       if (flags[i] & kLetterAccented) marks_[i] |= kNucleus;
     }
+    mark_infinitive(lone);
     apply_rules();
     build_units();
     mark_final_i();
@@ -415,6 +436,11 @@ class WordPhonemizer {
     if (n_ > 0)
       if (const auto* candidates = t_.end_rules_with_letter(w_[n_ - 1]))
         for (std::size_t r : *candidates) try_rule(t_.rules()[r], n_ - 1, t_.rules()[r].tokens.size() - 1);
+    // A forced e̯ or o̯ leans on the vowel after it (prea-plin against the prefix rule pre-a):
+    // the more specific rule wins over a break another rule put before that vowel.
+    for (std::size_t j = 0; j + 1 < n_; ++j)
+      if ((marks_[j] & kForcedSemivowel) && (w_[j] == U'e' || w_[j] == U'o') && vowel_[j + 1])
+        marks_[j + 1] &= static_cast<std::uint8_t>(~kBreakBefore);
   }
 
   // Tries `rule` with its token number `offset` at letter `at`.
@@ -454,10 +480,12 @@ class WordPhonemizer {
       }
       Unit unit{static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i + 1), false, sound->ipa, {}, false};
       std::size_t front_vowel = n_;  // the e/i that makes a ce/ci/che/chi group
+      bool digraph_unit = false;
       if (const auto digraph = t_.digraph_before_front(c); !digraph.empty() && i + 2 < n_ && w_[i + 1] == U'h' && front(w_[i + 2])) {
         unit.end = static_cast<std::uint32_t>(i + 2);
         unit.ipa = digraph;
         front_vowel = i + 2;
+        digraph_unit = true;
       } else if (!sound->before_front.empty() && i + 1 < n_ && front(w_[i + 1])) {
         unit.ipa = sound->before_front;
         front_vowel = i + 1;
@@ -467,10 +495,12 @@ class WordPhonemizer {
         unit.ipa = t_.intern(voiced ? "ɡ" : "k");
         unit.ipa2 = t_.intern(voiced ? "z" : "s");
       }
-      // cioc, ciudat, ghiocel: before a o u the i only marks the consonant and is not spoken
-      // (the paper's ciob [tʃob]), except in a final -iu (abagiu [dʒiw]). The e of cea, gea is
-      // kept as the semivowel e̯ of the diphthong ea, as WikiPron has it (ceapă [tʃe̯apə]).
-      if (front_vowel + 1 < n_ && w_[front_vowel] == U'i' && back_or_open(w_[front_vowel + 1]) &&
+      // cioc, ciudat, giulgiu: before a o u the i of ci gi only marks the consonant and is not
+      // spoken (the paper's ciob [tʃob]), except in a final -iu (abagiu [dʒiw]). The i of chi ghi
+      // is spoken: [j] in a diphthong (chiar, ghiont, maghiar), a vowel in hiatus (chi-ot,
+      // schi-or; syllable_rules.tsv). The e of cea, gea, chea is kept as the semivowel e̯ of the
+      // diphthong ea, as WikiPron has it (ceapă [tʃe̯apə]).
+      if (!digraph_unit && front_vowel + 1 < n_ && w_[front_vowel] == U'i' && back_or_open(w_[front_vowel + 1]) &&
           !(marks_[front_vowel] & kNucleus) && !(marks_[front_vowel + 1] & kBreakBefore) &&
           !(front_vowel + 2 == n_ && w_[front_vowel + 1] == U'u'))
         marks_[front_vowel] |= kSilent;
@@ -478,6 +508,15 @@ class WordPhonemizer {
       units_.push_back(unit);
       i = unit.end;
     }
+  }
+
+  // A verb of the lexicon ends in a full, stressed i: after a vowel in any text (bă-nu-i, zgâl-ță-i:
+  // these spellings are never plurals), after a consonant when the word stands alone (găti,
+  // urmări: a teacher who types one word means the infinitive; in running text the same spelling
+  // is often a plural, and the words before it decide: a găti, voi găti).
+  void mark_infinitive(bool lone) {
+    if (n_ < 2 || !t_.is_verb(w_.substr(0, n_)) || original_last_ != U'i') return;
+    if (vowel_[n_ - 2] || lone || after_infinitive_particle_) marks_[n_ - 1] |= kNucleus;
   }
 
   // lupi, plopi, ochi, faci: a single final i after a consonant is [ʲ], unless it is the word's
@@ -516,9 +555,10 @@ class WordPhonemizer {
   }
 
   struct Cost {
+    std::uint32_t overridden = 0;  // forced semivowels read as nuclei: only when no group takes them
     std::uint32_t syllables = 0, lone_weak = 0, falling = 0;
     bool operator<(const Cost& o) const {
-      return std::tie(syllables, lone_weak, falling) < std::tie(o.syllables, o.lone_weak, o.falling);
+      return std::tie(overridden, syllables, lone_weak, falling) < std::tie(o.overridden, o.syllables, o.lone_weak, o.falling);
     }
   };
 
@@ -527,7 +567,7 @@ class WordPhonemizer {
     const bool after_consonant = run_[0] > 0 && !vowel_[run_[0] - 1];
     run_after_front_group_ = run_[0] == front_group_vowel();
     run_in_first_syllable_ = !spoken_vowel_before(run_[0]);
-    constexpr Cost kNone{~0u, 0, 0};
+    constexpr Cost kNone{~0u, ~0u, 0, 0};
     best_.assign(m + 1, kNone);
     choice_.assign(m + 1, {});
     best_[0] = {};
@@ -538,13 +578,13 @@ class WordPhonemizer {
       Cost single = best_[p];
       ++single.syllables;
       if (p > 0 && (c == U'i' || c == U'u') && !(marks_[run_[p]] & kNucleus)) ++single.lone_weak;
-      if (!(marks_[run_[p]] & kForcedSemivowel)) relax(p, 1, single, nullptr);
+      if (marks_[run_[p]] & kForcedSemivowel) ++single.overridden;  // a rule no group can satisfy
+      relax(p, 1, single, nullptr);
       for (const Group& g : t_.groups_starting(c)) {
         const std::size_t len = g.letters.size();
         if (p + len > m || !fits(g, p)) continue;
-        // iu is rising at the start of a word or after a vowel (iute, aiurea), falling after a
-        // consonant (fiu).
-        if (g.letters == U"iu" && !(marks_[run_[p]] & kForcedSemivowel) && (p == 0 && after_consonant) != g.falling) continue;
+        if (g.only_when_marked && !forces_semivowel(g, p)) continue;
+        if (g.letters == U"iu" && !(marks_[run_[p]] & kForcedSemivowel) && falling_iu(p, after_consonant) != g.falling) continue;
         if (p == 0 && after_consonant && !hiatus_allowed_after_consonant(g)) continue;
         if (g.splits_before_consonant && consonant_at(run_[p + len - 1] + 1) && !forces_semivowel(g, p)) continue;
         Cost cost = best_[p];
@@ -568,6 +608,15 @@ class WordPhonemizer {
       end = start;
     }
     std::reverse(nuclei_.begin() + static_cast<std::ptrdiff_t>(first_nucleus), nuclei_.end());
+  }
+
+  // iu is rising at a word's start or after a vowel (iute, aiurea), falling after a consonant
+  // (fiu, studiu's -iu aside: syllable_rules.tsv); after ch gh it is rising inside the word
+  // (o-chiul, chiu-ve-tă: the i of chi is [j]) and falling at its end (chiu, un-chiu).
+  bool falling_iu(std::size_t p, bool after_consonant) const {
+    if (p != 0 || !after_consonant) return false;
+    if (run_after_front_group_ && run_[0] + 2 < n_) return false;
+    return true;
   }
 
   // After a consonant, Romanian keeps i + vowel as a diphthong mostly in a word's first
@@ -790,6 +839,11 @@ Utterance phonemize(const NormalizedText& text) {
   const std::string_view pause_ipa = t.intern("_");
   u.phonemes.reserve(u.script.letters.size() + u.script.tokens.size());
   u.syllables.reserve(u.script.letters.size() / 2 + 1);
+  // A text of one word (a word list, a lesson's single word) reads a verb as its infinitive.
+  std::size_t word_tokens = 0;
+  for (const Token& token : u.script.tokens)
+    word_tokens += token.kind == TokenKind::Word && token.letters_end > token.letters_begin;
+  const bool lone = word_tokens == 1;
   for (std::uint32_t k = 0; k < u.script.tokens.size(); ++k) {
     const Token& token = u.script.tokens[k];
     if (token.kind == TokenKind::Pause) {
@@ -814,7 +868,7 @@ Utterance phonemize(const NormalizedText& text) {
     const bool after_a = !u.words.empty() && u.words.back().token + 1 == k &&
                          t.is_infinitive_marker(u.script.word(u.script.tokens[u.words.back().token]));
     word_phonemizer.run(u, index, u.script.word(token), u.script.letter_flags.data() + token.letters_begin,
-                        u.script.letter_spans.data() + token.letters_begin, token.letters_begin, after_a);
+                        u.script.letter_spans.data() + token.letters_begin, token.letters_begin, after_a, lone);
     w.syllables_end = static_cast<std::uint32_t>(u.syllables.size());
     w.phonemes_end = static_cast<std::uint32_t>(u.phonemes.size());
     u.words.push_back(w);
