@@ -184,6 +184,7 @@ const WordCase kChiGhi[] = {
     {"chiui", "chi-u-i", "c i u i", "syllable_rules ^chí-ui and the verb list: both i are vowels"},
     {"unghie", "un-ghi-e", "u n ɟ i e", "DOOM un-ghi-e: final -ie after a consonant is hiatus (WikiPron's [j] loses to DOOM)"},
     {"ciob cioc", "ciob cioc", "tʃ o b tʃ o k", "ci before o: the i stays silent"},
+    {"așchiere", "aș-chi-e-re", "a ʃ c i e r e", "syllable_rules [cg]hí-e: chi + e is hiatus inside a word too"},
 };
 INSTANTIATE_TEST_SUITE_P(ChiGhi, Phonemize, testing::ValuesIn(kChiGhi));
 
@@ -229,6 +230,13 @@ const WordCase kKeptDiphthongs[] = {
     {"real", "re-al", "r e a l", "the prefix rule re-aC still splits real"},
     {"leopăi", "leo-pă-i", "l e̯ o p ə i", "syllable_rules ^le̯opă: the native leopăi keeps e̯o; a verb in -ăi"},
     {"leopard", "le-o-pard", "l e o p a r d", "the loan leopard is hiatus"},
+    {"înainte", "î-na-in-te", "ɨ n a i n t e", "syllable_rules ^îna-ín: DOOM î-na-in-te, ai in hiatus"},
+    {"îndoitură", "în-do-i-tu-ră", "ɨ n d o i t u r ə", "syllable_rules o-ítu: -tură of a verb in -oi keeps the verb's hiatus"},
+    {"neuitat", "ne-ui-tat", "n e u j t a t", "syllable_rules ^ne-ui̯t: the prefix ne- before ui-ta"},
+    {"radioactiv", "ra-di-o-ac-tiv", "r a d i o a k t i v", "syllable_rules ^radio-a: a prefix before a vowel-initial stem"},
+    {"exploatare", "ex-plo-a-ta-re", "e k s p l o a t a r e", "syllable_rules plo-at: DOOM ex-plo-a-ta"},
+    {"teritoriu", "te-ri-to-riu", "t e r i t o r j u", "syllable_rules ori̯u$: the learned -oriu is [rju]"},
+    {"auriu", "a-u-riu", "a u r i w", "the colour adjective in -iu keeps [iw]"},
     {"geologie", "ge-o-lo-gi-e", "dʒ e o l o dʒ i e", "the learned geo- is hiatus: e̯o is a group only where a rule marks it"},
 };
 INSTANTIATE_TEST_SUITE_P(KeptDiphthongs, Phonemize, testing::ValuesIn(kKeptDiphthongs));
