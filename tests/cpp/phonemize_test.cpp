@@ -211,6 +211,8 @@ INSTANTIATE_TEST_SUITE_P(LoneInfinitives, Phonemize, testing::ValuesIn(kLoneInfi
 const WordCase kInfinitivesInText[] = {
     {"voi găti", "voi gă-ti", "v o j ɡ ə t i", "after the future auxiliary voi: an infinitive; voi itself stays one syllable"},
     {"a sprijini", "a spri-ji-ni", "a s p r i ʒ i n i", "after the particle a"},
+    {"nu pot dormi", "nu pot dor-mi", "n u p o t d o r m i", "after a form of a putea (infinitive_markers.tsv): a short infinitive"},
+    {"doi lupi", "doi lupi", "d o j l u pʲ", "a plural after a numeral keeps [ʲ]"},
     {"pomi și sclavi", "pomi și sclavi", "p o mʲ ʃ i s k l a vʲ", "plurals in text keep [ʲ]"},
     {"ei bănuiau că bănui", "ei bă-nu-iau că bă-nu-i", "j e j b ə n u j a w k ə b ə n u i", "a verb in -ui: hiatus u-i in any text"},
 };
