@@ -61,6 +61,7 @@ const WordCase kPaperWords[] = {
     {"cerc", "cerc", "tʃ e r k", "paper: c before e is [tʃ], before a consonant [k]"},
     {"casă", "ca-să", "k a s ə", "DOOM: VCV splits V-CV"},
     {"mama", "ma-ma", "m a m a", "paper test word"},
+    {"pom pat masă dulap", "pom pat ma-să du-lap", "p o m p a t m a s ə d u l a p", "paper test words"},
     {"lopată", "lo-pa-tă", "l o p a t ə", "paper test word"},
     {"floare", "floa-re", "f l o̯ a r e", "rising diphthong oa"},
     {"familie", "fa-mi-li-e", "f a m i l i e", "final -ie after a consonant is hiatus"},
