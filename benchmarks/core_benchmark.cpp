@@ -1,12 +1,16 @@
 // Throughput of the stages that exist so far, on inputs sized like real dialogue.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "rovis/deform/blendshape.hpp"
+#include "rovis/io/keys_document.hpp"
+#include "rovis/tracks/passages.hpp"
 #include "rovis/deform/circular.hpp"
 #include "rovis/phonology/phonemize.hpp"
 #include "rovis/tracks/animation.hpp"
@@ -63,6 +67,33 @@ void BM_TextToKeys(benchmark::State& state) {
 }
 BENCHMARK(BM_TextToKeys)->Unit(benchmark::kMillisecond);
 
+// The keys' worst distance from the engine's curve, sampled at 1 kHz over [from, to], a minute
+// at a time; each channel's keys read along with the frames.
+double worst_error_at_1khz(const rovis::Tracks& t, const rovis::KeySet& keys, double from, double to) {
+  from = std::max(from, 0.0), to = std::min(to, t.duration.count());
+  double worst = 0.0;
+  std::vector<std::size_t> next(keys.channels.size(), 0);  // per channel, the first key after the frame
+  for (double start = std::ceil(from * 1000.0) / 1000.0; start < to; start += 60.0) {
+    const rovis::SampledTracks fine = t.sample(1000.0, rovis::Seconds{start}, rovis::Seconds{std::min(start + 60.0, to)});
+    for (std::size_t c = 0; c < keys.channels.size(); ++c) {
+      const std::vector<rovis::Key>& k = keys.channels[c].keys;
+      for (std::size_t f = 0; f < fine.frame_count; ++f) {
+        const double time = start + static_cast<double>(f) / 1000.0;
+        if (time > to) break;
+        while (next[c] < k.size() && k[next[c]].time <= time) ++next[c];
+        double keyed = 0.0;
+        if (!k.empty()) {
+          if (next[c] == 0) keyed = k.front().value;
+          else if (next[c] == k.size()) keyed = k.back().value;
+          else keyed = rovis::evaluate_segment(k[next[c] - 1], k[next[c]], time);
+        }
+        worst = std::max(worst, std::abs(keyed - fine.at(f, keys.channels[c].channel)));
+      }
+    }
+  }
+  return worst;
+}
+
 // benchmarks/running_text.txt repeated to about N words: the 200,000-word text.
 std::string running_text(std::size_t words) {
   std::ifstream in(ROVIS_RUNNING_TEXT);
@@ -92,15 +123,50 @@ void BM_RunningTextFitKeys(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize((keys = rovis::fit_keys(t)).key_count);
   state.counters["keys/occurrence"] = static_cast<double>(keys.key_count) / static_cast<double>(keys.occurrence_count);
   state.counters["max error"] = keys.max_error;
+  if (state.range(0) <= 20000)  // sampling 200,000 words' curves at 1 kHz takes minutes: BM_KeysDocumentErrorAt1kHz
+    state.counters["error at 1 kHz"] = worst_error_at_1khz(t, keys, 0.0, t.duration.count());
 }
 void BM_RunningTextToKeys(benchmark::State& state) {
   const std::string text = running_text(static_cast<std::size_t>(state.range(0)));
   for (auto _ : state) benchmark::DoNotOptimize(rovis::fit_keys(rovis::animate(rovis::phonemize(text))).key_count);
 }
+// `rovis tracks --keys` without the program around it: the text to its JSON document, a passage
+// at a time with the fits on state.range(1) threads; the document is written to a counter.
+void BM_KeysDocument(benchmark::State& state) {
+  const std::string text = running_text(static_cast<std::size_t>(state.range(0)));
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    bytes = 0;
+    rovis::KeysDocument document = rovis::keys_document(text, {}, 0.01, rovis::KeysFormat::Json, 24.0, 4096, static_cast<unsigned>(state.range(1)));
+    document.write([&](std::string_view piece) { bytes += piece.size(); });
+  }
+  state.counters["MB written"] = static_cast<double>(bytes) / 1e6;
+}
+
+// The same passages' keys against their curves at 1 kHz, each over the stretch it owns (what
+// the document writes): measured once, not timed.
+void BM_KeysDocumentErrorAt1kHz(benchmark::State& state) {
+  const std::string text = running_text(static_cast<std::size_t>(state.range(0)));
+  double worst = 0.0;
+  for (auto _ : state) {
+    const std::vector<rovis::TextPassage> passages = rovis::split_into_passages(text, 4096);
+    rovis::PassageAnimator animator{rovis::AnimationSettings{}};
+    for (std::size_t i = 0; i < passages.size(); ++i) {
+      const rovis::PassageTracks p = animator.animate(
+          rovis::phonemize(std::string_view(text).substr(passages[i].byte_begin, passages[i].byte_end - passages[i].byte_begin)),
+          i + 1 == passages.size());
+      worst = std::max(worst, worst_error_at_1khz(p.tracks, rovis::fit_keys(p.tracks, 0.01, p.range), p.range.from, p.range.to));
+    }
+  }
+  state.counters["worst error at 1 kHz"] = worst;
+}
+
 BENCHMARK(BM_RunningTextPhonemize)->Arg(200000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RunningTextAnimate)->Arg(200000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RunningTextFitKeys)->Arg(2000)->Arg(200000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RunningTextToKeys)->Arg(200000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_KeysDocument)->Args({200000, 1})->Args({200000, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_KeysDocumentErrorAt1kHz)->Arg(200000)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // 40 channels, one occurrence every 80 ms each, one minute at 60 fps.
 void BM_SampleTracks(benchmark::State& state) {

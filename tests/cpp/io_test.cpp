@@ -276,6 +276,43 @@ TEST(Passages, OnePassageWritesWhatTheInMemoryExportWrites) {
   EXPECT_EQ(keys_document(kPassagesText, {}, 0.01, KeysFormat::Csv, 24.0, 1u << 30).str(), animation_keys_to_csv(t, fit_keys(t), 24.0));
 }
 
+// The fits run on other threads and join the document in order: any number of threads writes
+// the same document, byte for byte, in both formats.
+TEST(Passages, TheDocumentIsTheSameOnAnyNumberOfThreads) {
+  for (const KeysFormat format : {KeysFormat::Json, KeysFormat::Csv}) {
+    const std::string alone = keys_document(kPassagesText, {}, 0.01, format, 24.0, 1, 1).str();
+    for (const unsigned threads : {2u, 3u, 8u}) EXPECT_EQ(keys_document(kPassagesText, {}, 0.01, format, 24.0, 1, threads).str(), alone) << threads;
+  }
+}
+
+// Numbers are written to nine decimals: each key reads back within half a billionth of what the
+// fit made, and whole numbers keep ".0" in JSON.
+TEST(Passages, KeysReadBackWithinHalfABillionth) {
+  const Utterance u = phonemize(kPassagesText);
+  const Tracks t = animate(u);
+  const KeySet keys = fit_keys(t);
+  const std::string text = animation_keys_to_json(t, u, keys, 24.0);
+  const nlohmann::json doc = nlohmann::json::parse(text);
+  std::size_t compared = 0;
+  for (const ChannelKeys& ck : keys.channels) {
+    const auto& written = doc["channels"][ck.channel]["keys"];
+    ASSERT_EQ(written.size(), ck.keys.size()) << t.channels[ck.channel].name;
+    for (std::size_t k = 0; k < ck.keys.size(); ++k, ++compared) {
+      const Key& key = ck.keys[k];
+      const auto& w = written[k];
+      for (const auto& [read, made] : {std::pair{w["time"], key.time}, {w["value"], key.value}, {w["left"][0], key.left_time},
+                                       {w["left"][1], key.left_value}, {w["right"][0], key.right_time}, {w["right"][1], key.right_value}}) {
+        ASSERT_TRUE(read.is_number_float()) << "every number has a decimal point";
+        EXPECT_NEAR(read.get<double>(), made, 5e-10);
+      }
+    }
+  }
+  EXPECT_GT(compared, 100u);
+  EXPECT_NE(text.find("\"fps\":24.0,"), std::string::npos);
+  const std::string channels = text.substr(0, text.find("\"timeline\""));
+  EXPECT_EQ(channels.find("e-"), std::string::npos) << "no exponents: tiny handles are written as decimals";
+}
+
 // The cuts are found reading the markup a window of lines at a time: small windows must find
 // the same passages (an emotion open over several lines is never cut), and an error in a later
 // window is named at its place in the whole text.

@@ -2,8 +2,13 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <deque>
+#include <future>
+#include <thread>
 
 #include "rovis/core/limits.hpp"
 #include "rovis/io/json_export.hpp"
@@ -11,13 +16,40 @@
 namespace rovis {
 namespace {
 
-// A double as JSON: the shortest text that reads back to the same number, with ".0" on whole
-// numbers so that readers see the same type every time (as Python's json and nlohmann write).
-void append_number(std::string& out, double x) {
+// A number as the keys document writes it, at `p` (room for 32 characters); returns its end.
+// Rounded to nine decimals (a nanosecond, a billionth of a weight: far below the key tolerance
+// and the floats Blender keeps), trailing zeros cut; in JSON whole numbers keep ".0", so that
+// readers see the same type every time. Integer digits rather than a general double-to-text:
+// the document holds millions of numbers.
+char* put_number(char* p, double x, bool json) {
+  if (!(std::abs(x) < 1e9)) {  // beyond any time or weight RoVis makes; and NaN
+    char* end = std::to_chars(p, p + 32, x).ptr;
+    if (json && std::find_if(p, end, [](char c) { return c == '.' || c == 'e' || c == 'n' || c == 'i'; }) == end) *end++ = '.', *end++ = '0';
+    return end;
+  }
+  const double scaled = x * 1e9;
+  auto billionths = static_cast<long long>(scaled < 0.0 ? scaled - 0.5 : scaled + 0.5);
+  if (billionths == 0) return std::copy_n(json ? "0.0" : "0", json ? 3 : 1, p);
+  if (billionths < 0) *p++ = '-', billionths = -billionths;
+  p = std::to_chars(p, p + 16, static_cast<unsigned long long>(billionths) / 1'000'000'000u).ptr;
+  auto fraction = static_cast<std::uint32_t>(static_cast<unsigned long long>(billionths) % 1'000'000'000u);
+  if (fraction == 0 && !json) return p;
+  *p++ = '.';
+  // Nine digits, two at a time from the end, then the trailing zeros cut (one digit stays).
+  static constexpr char kPairs[] =
+      "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+      "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+      "8081828384858687888990919293949596979899";
+  for (int d = 7; d > 0; d -= 2, fraction /= 100) std::memcpy(p + d, kPairs + 2 * (fraction % 100), 2);
+  p[0] = static_cast<char>('0' + fraction);
+  char* end = p + 9;
+  while (end > p + 1 && end[-1] == '0') --end;
+  return end;
+}
+
+void append_number(std::string& out, double x, bool json = true) {
   char text[32];
-  const auto [end, error] = std::to_chars(text, text + sizeof text, x);
-  out.append(text, end);
-  if (std::find_if(text, end, [](char c) { return c == '.' || c == 'e'; }) == end) out.append(".0");
+  out.append(text, put_number(text, x, json));
 }
 
 void append_whole(std::string& out, std::size_t x) {
@@ -60,91 +92,93 @@ void append_times(std::string& out, Seconds start, Seconds end) {
   out.push_back(',');
 }
 
-// Appends one JSON object to a comma-separated list.
-void append_item(Spill& list, const std::string& item) {
-  if (list.size() > 0) list.append(",");
-  list.append(item);
+template <std::size_t N>
+char* put_text(char* p, const char (&text)[N]) {
+  return std::copy_n(text, N - 1, p);
 }
 
+// A key as JSON, written whole into a buffer and appended once (keys are most of a document).
 void append_json_key(std::string& out, const Key& k) {
-  out.append("{\"time\":");
-  append_number(out, k.time);
-  out.append(",\"value\":");
-  append_number(out, k.value);
-  out.append(",\"left\":[");
-  append_number(out, k.left_time);
-  out.push_back(',');
-  append_number(out, k.left_value);
-  out.append("],\"right\":[");
-  append_number(out, k.right_time);
-  out.push_back(',');
-  append_number(out, k.right_value);
-  out.append("]}");
+  char text[256];
+  char* p = put_text(text, "{\"time\":");
+  p = put_number(p, k.time, true);
+  p = put_text(p, ",\"value\":");
+  p = put_number(p, k.value, true);
+  p = put_text(p, ",\"left\":[");
+  p = put_number(p, k.left_time, true);
+  *p++ = ',';
+  p = put_number(p, k.left_value, true);
+  p = put_text(p, "],\"right\":[");
+  p = put_number(p, k.right_time, true);
+  *p++ = ',';
+  p = put_number(p, k.right_value, true);
+  p = put_text(p, "]}");
+  out.append(text, p);
 }
 
 void append_csv_key(std::string& out, std::string_view channel, const Key& k) {
   out.append(channel);
-  char number[32];
+  char text[256];
+  char* p = text;
   for (const double x : {k.time, k.value, k.left_time, k.left_value, k.right_time, k.right_value}) {
-    // Ten digits (printf's %.10g, without its locale and parsing): the handles keep the fit's
-    // precision, far below the 0.01 tolerance.
-    out.push_back(',');
-    out.append(number, std::to_chars(number, number + sizeof number, x, std::chars_format::general, 10).ptr);
+    *p++ = ',';
+    p = put_number(p, x, false);
   }
-  out.push_back('\n');
+  *p++ = '\n';
+  out.append(text, p);
 }
 
 }  // namespace
 
 KeysDocument::KeysDocument(KeysFormat format, double fps) : format_(format), fps_(fps) {}
 
-void KeysDocument::append_key(ChannelSpill& channel, const Key& key) {
-  if (channel.held && channel.last.time == key.time) {
-    // The previous passage's last key and this one's first are one key: the curve's value at
-    // the cut, its left handle from before and its right handle from after.
-    channel.last.right_time = key.right_time, channel.last.right_value = key.right_value;
-    return;
+KeysDocument::Part KeysDocument::format_passage(KeysFormat format, const Tracks& t, const Utterance& u, const KeySet& keys, const TextPassage& where,
+                                        std::size_t words_before) {
+  Part part;
+  part.duration = t.duration;
+  part.word_count = u.words.size();
+  for (const Channel& c : t.channels) part.channels.push_back({c.name, c.group, {}, {}, {}, 0});
+  for (const ChannelKeys& ck : keys.channels) {
+    if (ck.keys.empty()) continue;
+    ChannelPart& c = part.channels.at(ck.channel);
+    c.first = ck.keys.front(), c.last = ck.keys.back(), c.key_count = ck.keys.size();
+    // The keys between the first and the last, each after its comma (JSON) or on its line (CSV).
+    c.middle.reserve(ck.keys.size() * (format == KeysFormat::Csv ? 80 + c.name.size() : 100));
+    for (std::size_t k = 1; k + 1 < ck.keys.size(); ++k) {
+      if (format == KeysFormat::Csv) {
+        append_csv_key(c.middle, c.name, ck.keys[k]);
+      } else {
+        c.middle.push_back(',');
+        append_json_key(c.middle, ck.keys[k]);
+      }
+    }
   }
-  if (channel.held) {
-    channel.keys.append(&channel.last, sizeof(Key));
-    ++channel.count;
-  }
-  channel.last = key;
-  channel.held = true;
-}
+  if (format != KeysFormat::Json) return part;
 
-void KeysDocument::add(const Tracks& t, const Utterance& u, const KeySet& keys, const TextPassage& where) {
-  if (channels_.empty())
-    for (const Channel& c : t.channels) channels_.push_back({c.name, c.group, Spill{}, false, {}, 0});
-  if (channels_.size() != t.channels.size()) throw Error("every passage of a keys document must have the same channels");
-  for (const ChannelKeys& ck : keys.channels)
-    for (const Key& k : ck.keys) append_key(channels_.at(ck.channel), k);
-  duration_ = std::max(duration_, t.duration);
-  if (format_ == KeysFormat::Json) append_timeline(t, u, where);
-  words_before_ += u.words.size();
-}
-
-void KeysDocument::append_timeline(const Tracks& t, const Utterance& u, const TextPassage& where) {
   const std::size_t chars = where.char_begin;
-  std::string& item = scratch_;
+  auto append = [](std::string& list, const std::string& item) {
+    if (!list.empty()) list.push_back(',');
+    list.append(item);
+  };
+  std::string item;
   for (const TimedWord& w : t.words) {
     item.assign("{\"text\":");
     append_string(item, w.text);
     append_times(item, w.start, w.end);
     append_span(item, w.span, chars);
     item.push_back('}');
-    append_item(words_, item);
+    append(part.words, item);
   }
   for (const TimedSyllable& s : t.syllables) {
     item.assign("{\"text\":");
     append_string(item, s.text);
     append_times(item, s.start, s.end);
     item.append("\"word\":");
-    append_whole(item, s.word + words_before_);
+    append_whole(item, s.word + words_before);
     item.push_back(',');
     append_span(item, s.span, chars);
     item.push_back('}');
-    append_item(syllables_, item);
+    append(part.syllables, item);
   }
   for (const TimedPhoneme& p : t.phonemes) {
     const Phoneme& ph = u.phonemes[p.phoneme];
@@ -154,9 +188,9 @@ void KeysDocument::append_timeline(const Tracks& t, const Utterance& u, const Te
     append_span(item, ph.source, chars);
     item.append(",\"word\":");
     if (ph.phoneme_class == PhonemeClass::Pause) item.append("null");
-    else append_whole(item, ph.word + words_before_);
+    else append_whole(item, ph.word + words_before);
     item.push_back('}');
-    append_item(phonemes_, item);
+    append(part.phonemes, item);
   }
   for (const Diagnostic& d : t.diagnostics) {
     // Positions in the passage, moved to the whole text's: only its first line starts mid-line.
@@ -169,32 +203,72 @@ void KeysDocument::append_timeline(const Tracks& t, const Utterance& u, const Te
     item.append(",\"column\":");
     append_whole(item, column);
     item.push_back('}');
-    append_item(diagnostics_, item);
+    append(part.diagnostics, item);
   }
+  return part;
+}
+
+void KeysDocument::emit(ChannelSpill& channel, const Key& key) {
+  scratch_.clear();
+  if (format_ == KeysFormat::Csv) {
+    append_csv_key(scratch_, channel.name, key);
+  } else {
+    if (channel.count > 0) scratch_.push_back(',');
+    append_json_key(scratch_, key);
+  }
+  channel.keys.append(scratch_);
+  ++channel.count;
+}
+
+void KeysDocument::add(Part part) {
+  if (channels_.empty())
+    for (const ChannelPart& c : part.channels) channels_.push_back({c.name, c.group, Spill{}, false, {}, 0});
+  if (channels_.size() != part.channels.size()) throw Error("every passage of a keys document must have the same channels");
+  for (std::size_t i = 0; i < channels_.size(); ++i) {
+    ChannelSpill& channel = channels_[i];
+    const ChannelPart& c = part.channels[i];
+    if (c.key_count == 0) continue;
+    Key first = c.first;
+    if (channel.held && channel.last.time == first.time) {
+      // The previous passage's last key and this one's first are one key: the curve's value at
+      // the cut, its left handle from before and its right handle from after.
+      channel.last.right_time = first.right_time, channel.last.right_value = first.right_value;
+      first = channel.last;
+    } else if (channel.held) {
+      emit(channel, channel.last);
+    }
+    channel.held = true;
+    channel.last = first;
+    if (c.key_count == 1) continue;
+    emit(channel, first);
+    channel.keys.append(c.middle);
+    channel.count += c.key_count - 2;
+    channel.last = c.last;
+  }
+  duration_ = std::max(duration_, part.duration);
+  for (auto [list, items] : {std::pair{&words_, &part.words}, {&syllables_, &part.syllables}, {&phonemes_, &part.phonemes},
+                             {&diagnostics_, &part.diagnostics}}) {
+    if (items->empty()) continue;
+    if (list->size() > 0) list->append(",");
+    list->append(*items);
+  }
+  words_before_ += part.word_count;
+}
+
+void KeysDocument::add(const Tracks& t, const Utterance& u, const KeySet& keys, const TextPassage& where) {
+  add(format_passage(format_, t, u, keys, where, words_before_));
 }
 
 void KeysDocument::write(const std::function<void(std::string_view)>& sink) {
   for (ChannelSpill& c : channels_)
     if (c.held) {
-      c.keys.append(&c.last, sizeof(Key));
-      ++c.count;
+      emit(c, c.last);
       c.held = false;
     }
   std::string out;
   auto flush = [&] {
     sink(out);
     out.clear();
-  };
-  // Keys come back from the spill in whole records, formatted a piece at a time.
-  auto each_key = [&](const ChannelSpill& c, const std::function<void(const Key&)>& format) {
-    c.keys.read([&](const char* data, std::size_t size) {
-      for (std::size_t at = 0; at < size; at += sizeof(Key)) {
-        Key k;
-        std::memcpy(&k, data + at, sizeof(Key));
-        format(k);
-        if (out.size() > (1u << 16)) flush();
-      }
-    }, sizeof(Key));
   };
   auto copy = [&](const Spill& s) {
     flush();
@@ -203,7 +277,7 @@ void KeysDocument::write(const std::function<void(std::string_view)>& sink) {
 
   if (format_ == KeysFormat::Csv) {
     out.append(tracks_csv_version_line(fps_)).append("channel,time,value,left_time,left_value,right_time,right_value\n");
-    for (const ChannelSpill& c : channels_) each_key(c, [&](const Key& k) { append_csv_key(out, c.name, k); });
+    for (const ChannelSpill& c : channels_) copy(c.keys);
     flush();
     return;
   }
@@ -224,12 +298,7 @@ void KeysDocument::write(const std::function<void(std::string_view)>& sink) {
     out.append(",\"group\":");
     append_string(out, c.group);
     out.append(",\"keys\":[");
-    bool first = true;
-    each_key(c, [&](const Key& k) {
-      if (!first) out.push_back(',');
-      first = false;
-      append_json_key(out, k);
-    });
+    copy(c.keys);
     out.append("]}");
   }
   out.append("],\"timeline\":{\"words\":[");
@@ -251,7 +320,7 @@ std::string KeysDocument::str() {
 }
 
 KeysDocument keys_document(std::string_view utf8, const AnimationSettings& settings, double tolerance, KeysFormat format, double fps,
-                           std::size_t passage_characters) {
+                           std::size_t passage_characters, unsigned threads) {
   checked(tolerance, limits::kTolerance, "the key tolerance");
   const std::vector<TextPassage> passages = split_into_passages(utf8, passage_characters);
   PassageAnimator animator(settings);
@@ -265,8 +334,15 @@ KeysDocument keys_document(std::string_view utf8, const AnimationSettings& setti
   if (settings.syllables_per_second > 0.0)
     for (const TextPassage& p : passages) animator.measure_pace(utterance_of(p));
   KeysDocument document(format, fps);
+  // The engine's state runs from passage to passage, so passages are phonemized and animated
+  // in turn here; their fits and text (most of the work) run on other threads, and join the
+  // document in order. A few passages wait at most, so memory stays that of a few passages.
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t in_flight = threads > 1 ? threads + 1 : 0;
+  std::deque<std::future<KeysDocument::Part>> pending;
+  std::size_t words_before = 0;
   for (std::size_t i = 0; i < passages.size(); ++i) {
-    const Utterance u = utterance_of(passages[i]);
+    Utterance u = utterance_of(passages[i]);
     PassageTracks passage;
     try {
       passage = animator.animate(u, i + 1 == passages.size());
@@ -275,8 +351,22 @@ KeysDocument keys_document(std::string_view utf8, const AnimationSettings& setti
     } catch (const Error& e) {  // a limit the text crosses here, such as the longest animation
       throw InputError(utf8, passages[i].byte_begin, e.what());
     }
-    document.add(passage.tracks, u, fit_keys(passage.tracks, tolerance, passage.range), passages[i]);
+    const std::size_t word_count = u.words.size();
+    auto part = [format, tolerance, where = passages[i], words_before, u = std::move(u), p = std::move(passage)] {
+      return KeysDocument::format_passage(format, p.tracks, u, fit_keys(p.tracks, tolerance, p.range), where, words_before);
+    };
+    words_before += word_count;
+    if (in_flight == 0) {
+      document.add(part());
+      continue;
+    }
+    if (pending.size() >= in_flight) {
+      document.add(pending.front().get());
+      pending.pop_front();
+    }
+    pending.push_back(std::async(std::launch::async, std::move(part)));
   }
+  for (; !pending.empty(); pending.pop_front()) document.add(pending.front().get());
   return document;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <utility>
 
@@ -35,11 +36,6 @@ void set_flat_handles(Key& a, Key& b, double m0 = 0.0, double m1 = 0.0) {
   b.left_time = b.time - third, b.left_value = b.value - m1 * third;
 }
 
-// Where the curve is checked on a segment: evenly inside it, ends excluded.
-int check_count(double span) {
-  return std::max(static_cast<int>(std::ceil(span * kCheckRate)), kMinChecks);
-}
-
 // The curve at one time, and which formula made it: the occurrence that wins a max and the
 // branch of eq. 5's normalization (or, for Cohen-Massaro, the peaks passed). Where the regime
 // changes the curve has a corner.
@@ -48,55 +44,115 @@ struct CurvePoint {
   int regime = 0;
 };
 
+// The true curve of one stretch (a channel's window), evaluated once where the fits check it: at
+// the knots, evenly inside each span between them and at every corner. Every fit, split and
+// drop try of the stretch reads these points; none evaluates the curve again.
+class CurveSamples {
+ public:
+  void clear() { times_.clear(), values_.clear(); }
+  void add(double time, double value) { times_.push_back(time), values_.push_back(value); }
+
+  // The span (a, b) of a curve: its check points and corners, then b itself (the point at a is
+  // the previous span's last). `curve(t)` evaluates one time; `many(times, n, points)` the check
+  // points at once, for curves that go faster so. Where `corners`, a change of regime between
+  // two points is bisected to the corner and checked there.
+  template <typename Curve, typename Many>
+  void add_span(double a, double b, const Curve& curve, const Many& many, bool corners) {
+    const auto n = static_cast<std::size_t>(check_count(b - a));
+    span_times_.resize(n + 2), span_points_.resize(n + 2);
+    span_times_[0] = a;
+    for (std::size_t i = 0; i < n; ++i) span_times_[i + 1] = a + static_cast<double>(i + 1) / static_cast<double>(n + 1) * (b - a);
+    span_times_[n + 1] = b;
+    const std::size_t skip = corners ? 0 : 1;  // the point at a only to tell its regime
+    many(span_times_.data() + skip, n + 2 - skip, span_points_.data() + skip);
+    for (std::size_t i = 1; i <= n + 1; ++i) {
+      const double t = span_times_[i];
+      if (corners && span_points_[i].regime != span_points_[i - 1].regime) {
+        // The error is largest at a corner, which the check points straddle: bisect to the
+        // change, to 10 microseconds.
+        const int before = span_points_[i - 1].regime;
+        double lo = span_times_[i - 1], hi = t;
+        while (hi - lo > 1e-5) {
+          const double mid = 0.5 * (lo + hi);
+          (curve(mid).regime == before ? lo : hi) = mid;
+        }
+        if (hi < t) add(hi, curve(hi).value);
+      }
+      add(t, span_points_[i].value);
+    }
+  }
+  template <typename Curve>
+  void add_span(double a, double b, const Curve& curve, bool corners) {
+    add_span(a, b, curve, [&](const double* times, std::size_t n, CurvePoint* points) {
+      for (std::size_t i = 0; i < n; ++i) points[i] = curve(times[i]);
+    }, corners);
+  }
+
+  // The points strictly inside (a, b): [first, last).
+  std::pair<std::size_t, std::size_t> inside(double a, double b) const {
+    const auto first = std::upper_bound(times_.begin(), times_.end(), a);
+    const auto last = std::lower_bound(first, times_.end(), b);
+    return {static_cast<std::size_t>(first - times_.begin()), static_cast<std::size_t>(last - times_.begin())};
+  }
+  std::size_t size() const { return times_.size(); }
+  double value(std::size_t i) const { return values_[i]; }
+  const double* times() const { return times_.data(); }
+  const double* values() const { return values_.data(); }
+
+  // Where the curve is checked on a segment: evenly inside it, ends excluded.
+  static int check_count(double span) { return std::max(static_cast<int>(std::ceil(span * kCheckRate)), kMinChecks); }
+
+ private:
+  std::vector<double> times_, values_;
+  std::vector<double> span_times_;  // scratch for add_span
+  std::vector<CurvePoint> span_points_;
+};
+
 struct SegmentFit {
   double worst = 0.0;  // the largest distance from the curve at the check points
   double worst_time = 0.0, worst_value = 0.0;
 };
 
-// Fits the Bezier from `a` to `b` to the curve: least squares on the two inner handle heights.
-template <typename Curve>
-SegmentFit fit_segment(Key& a, Key& b, const Curve& curve) {
-  set_flat_handles(a, b);
-  const auto n = static_cast<std::size_t>(check_count(b.time - a.time));
-  thread_local std::vector<double> times, values;
-  thread_local std::vector<int> regimes;
-  times.resize(n), values.resize(times.size()), regimes.resize(times.size());
+// Fits the Bezier from `a` to `b` to the curve's points between them: least squares on the two
+// inner handle heights. With fewer than two points (two neighbouring check points, after a
+// split) the segment is the straight line, as the curve is between such close points.
+SegmentFit fit_segment(Key& a, Key& b, const double* times, const double* values, std::size_t n,
+                       double give_up_above = std::numeric_limits<double>::infinity()) {
+  const double span = b.time - a.time, per_span = span > 0.0 ? 1.0 / span : 0.0;
   double s11 = 0, s12 = 0, s22 = 0, r1 = 0, r2 = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const double s = static_cast<double>(i + 1) / static_cast<double>(n + 1), u = 1.0 - s;
-    times[i] = a.time + s * (b.time - a.time);
-    const CurvePoint p = curve(times[i]);
-    values[i] = p.value, regimes[i] = p.regime;
+    const double s = (times[i] - a.time) * per_span, u = 1.0 - s;
     const double b1 = 3 * u * u * s, b2 = 3 * u * s * s;
     const double rest = values[i] - u * u * u * a.value - s * s * s * b.value;
     s11 += b1 * b1, s12 += b1 * b2, s22 += b2 * b2, r1 += b1 * rest, r2 += b2 * rest;
   }
   const double det = s11 * s22 - s12 * s12;
-  a.right_value = (r1 * s22 - r2 * s12) / det;  // det > 0: n >= 2 distinct check points
-  b.left_value = (r2 * s11 - r1 * s12) / det;
+  if (n >= 2 && det > 0.0) {
+    set_flat_handles(a, b);
+    a.right_value = (r1 * s22 - r2 * s12) / det;
+    b.left_value = (r2 * s11 - r1 * s12) / det;
+  } else {
+    set_flat_handles(a, b, (b.value - a.value) * per_span, (b.value - a.value) * per_span);
+  }
   SegmentFit fit;
   for (std::size_t i = 0; i < n; ++i) {
-    const double error = std::abs(bezier(a, b, times[i]) - values[i]);
-    if (error > fit.worst) fit.worst = error, fit.worst_time = times[i], fit.worst_value = values[i];
-  }
-  // The error is largest at a corner, which the check points straddle: find and check each.
-  for (std::size_t i = 0; i + 1 < n; ++i) {
-    if (regimes[i] == regimes[i + 1]) continue;
-    double lo = times[i], hi = times[i + 1];  // bisect to the change, to 10 microseconds
-    while (hi - lo > 1e-5) {
-      const double mid = 0.5 * (lo + hi);
-      (curve(mid).regime == regimes[i] ? lo : hi) = mid;
+    const double s = (times[i] - a.time) * per_span, u = 1.0 - s;
+    const double keyed = u * u * (u * a.value + 3 * s * a.right_value) + s * s * (3 * u * b.left_value + s * b.value);
+    if (const double error = std::abs(keyed - values[i]); error > fit.worst) {
+      fit.worst = error, fit.worst_time = times[i], fit.worst_value = values[i];
+      if (error > give_up_above) break;  // a try that has failed: where it fails worst is not needed
     }
-    const double value = curve(hi).value, error = std::abs(bezier(a, b, hi) - value);
-    if (error > fit.worst) fit.worst = error, fit.worst_time = hi, fit.worst_value = value;
   }
   return fit;
+}
+SegmentFit fit_segment(Key& a, Key& b, const CurveSamples& curve, double give_up_above = std::numeric_limits<double>::infinity()) {
+  const auto [first, last] = curve.inside(a.time, b.time);
+  return fit_segment(a, b, curve.times() + first, curve.values() + first, last - first, give_up_above);
 }
 
 // Fits the curve from the last key to a key at `b_time`, splitting at the worst point (often a
 // corner) while it strays more than `tolerance`. Appends the keys; returns the worst error.
-template <typename Curve>
-double fit_span(std::vector<Key>& keys, double b_time, double b_value, const Curve& curve, double tolerance, int depth = 0) {
+double fit_span(std::vector<Key>& keys, double b_time, double b_value, const CurveSamples& curve, double tolerance, int depth = 0) {
   Key a = keys.back(), b{b_time, b_value};
   const SegmentFit fit = fit_segment(a, b, curve);
   if (fit.worst > tolerance && depth < kMaxSplits) {
@@ -109,26 +165,22 @@ double fit_span(std::vector<Key>& keys, double b_time, double b_value, const Cur
 }
 
 // Drops every key from `first` + 1 on that the curve can do without: one segment over both of
-// its own, refitted, that stays within the tolerance. Most tries fail; a try is first made
-// against the keyed curve (cheap, within 0.8 T of the true one) and only one that passes there
-// is checked against the true curve, after `prepare(a, b)` readies it for that span.
-template <typename Prepare, typename Curve>
-double drop_needless_keys(std::vector<Key>& keys, std::size_t first, Prepare prepare, const Curve& curve, double tolerance) {
+// its own, refitted, that stays within the tolerance at the curve's points. No segment is
+// refitted over the `unsampled` spans (in time order), where the curve has no points.
+double drop_needless_keys(std::vector<Key>& keys, std::size_t first, const CurveSamples& curve, double tolerance,
+                          const std::vector<std::pair<double, double>>& unsampled = {}) {
   double worst = 0.0;
-  std::size_t anchor = first;
+  std::size_t anchor = first, next_unsampled = 0;
   for (std::size_t k = first + 1; k < keys.size(); ++k) {
-    if (k + 1 < keys.size()) {
-      const Key &before = keys[anchor], &dropped = keys[k], &after = keys[k + 1];
-      auto keyed = [&](double t) { return CurvePoint{t < dropped.time ? bezier(before, dropped, t) : bezier(dropped, after, t)}; };
-      Key a = before, b = after;
-      if (fit_segment(a, b, keyed).worst <= tolerance * kFitMargin) {
-        prepare(a.time, b.time);
-        if (const SegmentFit merged = fit_segment(a, b, curve); merged.worst <= tolerance * kFitMargin) {
-          worst = std::max(worst, merged.worst);
-          keys[anchor].right_value = a.right_value, keys[anchor].right_time = a.right_time;
-          keys[k + 1].left_value = b.left_value, keys[k + 1].left_time = b.left_time;
-          continue;
-        }
+    while (next_unsampled < unsampled.size() && unsampled[next_unsampled].second <= keys[anchor].time) ++next_unsampled;
+    const bool sampled = k + 1 >= keys.size() || next_unsampled == unsampled.size() || unsampled[next_unsampled].first >= keys[k + 1].time;
+    if (k + 1 < keys.size() && sampled) {
+      Key a = keys[anchor], b = keys[k + 1];
+      if (const SegmentFit merged = fit_segment(a, b, curve, tolerance * kFitMargin); merged.worst <= tolerance * kFitMargin) {
+        worst = std::max(worst, merged.worst);
+        keys[anchor].right_value = a.right_value, keys[anchor].right_time = a.right_time;
+        keys[k + 1].left_value = b.left_value, keys[k + 1].left_time = b.left_time;
+        continue;
       }
     }
     keys[++anchor] = keys[k];
@@ -155,8 +207,11 @@ class RampCache {
     auto [it, inserted] = rises_.try_emplace(omega);
     if (inserted) {
       const Occurrence unit{Seconds{0.0}, Seconds{1.0}, Seconds{1.0}, Seconds{1.0}, 1.0, omega, 1.0};
+      CurveSamples curve;
+      curve.add(0.0, 0.0);
+      curve.add_span(0.0, 1.0, [&](double tau) { return CurvePoint{dominance(unit, Seconds{tau})}; }, false);
       it->second.push_back({0.0, 0.0});
-      fit_span(it->second, 1.0, 1.0, [&](double tau) { return CurvePoint{dominance(unit, Seconds{tau})}; }, tolerance_ * kFitMargin);
+      fit_span(it->second, 1.0, 1.0, curve, tolerance_ * kFitMargin);
     }
     return it->second;
   }
@@ -298,6 +353,8 @@ double peak_within(const Occurrence& o, double from, double to) {
 
 }  // namespace
 
+double evaluate_segment(const Key& a, const Key& b, double time) { return bezier(a, b, time); }
+
 double evaluate_keys(const std::vector<Key>& keys, double time) {
   if (keys.empty()) return 0.0;
   if (time <= keys.front().time) return keys.front().value;
@@ -314,13 +371,14 @@ std::vector<Key> fit_samples(double rate, std::span<const float> values, double 
   std::vector<Key> keys;
   if (values.empty()) return keys;
   const std::size_t n = values.size();
-  // The truth between samples is the straight line through them.
-  auto curve = [&](double t) {
-    const double x = std::clamp(t * rate, 0.0, static_cast<double>(n - 1));
-    const auto i = std::min(static_cast<std::size_t>(x), n - 1);
-    const double next = values[std::min(i + 1, n - 1)];
-    return CurvePoint{values[i] + (x - static_cast<double>(i)) * (next - values[i])};
-  };
+  // The truth between samples is the straight line through them, checked at the samples (its
+  // corners) and at least as densely as any other curve.
+  CurveSamples curve;
+  curve.add(0.0, values[0]);
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    const double from = static_cast<double>(i) / rate, to = static_cast<double>(i + 1) / rate;
+    curve.add_span(from, to, [&](double t) { return CurvePoint{values[i] + (t - from) * rate * (values[i + 1] - values[i])}; }, false);
+  }
   // Knots where the curve turns, leaves or reaches zero; the fit adds keys where it must.
   std::vector<std::size_t> knots{0};
   for (std::size_t i = 1; i + 1 < n; ++i) {
@@ -331,7 +389,7 @@ std::vector<Key> fit_samples(double rate, std::span<const float> values, double 
   keys.push_back({0.0, values[0]});
   for (std::size_t k = 1; k < knots.size(); ++k)
     fit_span(keys, static_cast<double>(knots[k]) / rate, values[knots[k]], curve, tolerance * kFitMargin);
-  drop_needless_keys(keys, 0, [](double, double) {}, curve, tolerance);
+  drop_needless_keys(keys, 0, curve, tolerance);
   set_outer_handles(keys);
   return keys;
 }
@@ -370,29 +428,46 @@ KeySet fit_keys(const Tracks& tracks, double tolerance, KeyRange range) {
         i = j;
       }
       std::vector<GroupOccurrence> nearby;  // the group's occurrences overlapping the span in hand
-      // The channel's raw weight, normalized with its group (eq. 5), from `nearby`.
-      auto curve = [&](double t) -> CurvePoint {
-        if (cohen_massaro) return {tracks.cohen_massaro_share(c, Seconds{t}), tracks.dominance_centres_before(Seconds{t})};
-        double raw = 0.0, total = 0.0, kept = 0.0;
-        int winner = 0;
-        for (std::size_t i = 0; i < nearby.size();) {  // by channel: the strongest of each
-          double strongest = 0.0;
-          const std::size_t channel = nearby[i].channel, first = i;
-          const bool keeps = nearby[i].priority;
-          for (; i < nearby.size() && nearby[i].channel == channel; ++i) {
-            const double w = nearby[i].weight(t);
-            if (w > strongest) {
-              strongest = w;
-              if (channel == c) winner = static_cast<int>(i - first);
-            }
-          }
-          total += strongest;
-          if (keeps) kept += strongest;
-          if (channel == c) raw = strongest;
-        }
+      CurveSamples samples;                 // the window's curve
+      std::vector<std::pair<double, double>> unsampled;  // its ramps and holds: no keys dropped there
+      // The channel's raw weight normalized with its group (eq. 5), from the strongest occurrence
+      // of each channel: the branch taken and the own occurrence that wins make the regime.
+      auto normalized = [&](double raw, double total, double kept, int winner) -> CurvePoint {
         if (!group.normalized || total <= 1.0) return {raw, winner * 3};
         if (kept >= 1.0) return {priority ? raw / kept : 0.0, winner * 3 + 2};
         return {priority ? raw : raw * (1.0 - kept) / (total - kept), winner * 3 + 1};
+      };
+      // At the times of one span, from `nearby` (sorted by channel): each occurrence's weights in
+      // turn, then eq. 5 per time (a few times faster than a time at a time).
+      std::vector<double> strongest, total, kept, raw;
+      std::vector<int> winner;
+      auto curve_at_many = [&](const double* times, std::size_t n, CurvePoint* points) {
+        total.assign(n, 0.0), kept.assign(n, 0.0), raw.assign(n, 0.0), winner.assign(n, 0);
+        for (std::size_t i = 0; i < nearby.size();) {
+          const std::size_t channel = nearby[i].channel, first = i;
+          strongest.assign(n, 0.0);
+          for (; i < nearby.size() && nearby[i].channel == channel; ++i) {
+            const GroupOccurrence& m = nearby[i];
+            const int rank = static_cast<int>(i - first);
+            for (std::size_t j = 0; j < n; ++j)
+              if (const double w = m.weight(times[j]); w > strongest[j]) {
+                strongest[j] = w;
+                if (channel == c) winner[j] = rank;
+              }
+          }
+          for (std::size_t j = 0; j < n; ++j) total[j] += strongest[j];
+          if (nearby[first].priority)
+            for (std::size_t j = 0; j < n; ++j) kept[j] += strongest[j];
+          if (channel == c) raw.swap(strongest);
+        }
+        for (std::size_t j = 0; j < n; ++j) points[j] = normalized(raw[j], total[j], kept[j], winner[j]);
+      };
+
+      auto curve = [&](double t) -> CurvePoint {
+        if (cohen_massaro) return {tracks.cohen_massaro_share(c, Seconds{t}), tracks.dominance_centres_before(Seconds{t})};
+        CurvePoint p;
+        curve_at_many(&t, 1, &p);
+        return p;
       };
 
       std::vector<double> knots;
@@ -426,18 +501,21 @@ KeySet fit_keys(const Tracks& tracks, double tolerance, KeyRange range) {
           keys.push_back(rest);
         }
         const std::size_t window_keys = keys.size() - 1;
+        samples.clear();
+        unsampled.clear();
+        samples.add(knots.front(), start_value);
 
         // Between the knots of its own occurrences a span is either a plain piece of one of them,
         // whose keys come from the ramp cache, or bent by an overlap or by eq. 5 and fitted.
         for (std::size_t k = 0; k + 1 < knots.size(); ++k) {
           const double a = knots[k], b = knots[k + 1];
-          const Occurrence* own = nullptr;
+          const GroupOccurrence* own = nullptr;
           bool plain = false;
           if (!cohen_massaro) {
             members.overlapping(cursor, a, b, nearby);
             int own_count = 0;
             for (const auto& m : nearby)
-              if (m.channel == c) own = m.occurrence, ++own_count;
+              if (m.channel == c) own = &m, ++own_count;
             plain = own_count == 1;
             if (plain && group.normalized) {
               double bound = 0.0;  // what the group can reach on [a, b], at most
@@ -446,24 +524,34 @@ KeySet fit_keys(const Tracks& tracks, double tolerance, KeyRange range) {
               plain = bound <= 1.0;
             }
           }
-          if (plain && own->t1.count() == a && own->t2.count() == b) {
-            append_ramp(keys, ramps.rise(own->omega1), a, b, own->alpha, false);
-          } else if (plain && own->t3.count() == a && own->t4.count() == b) {
-            append_ramp(keys, ramps.rise(own->omega2), a, b, own->alpha, true);
-          } else if (plain && own->t2.count() <= a && b <= own->t3.count()) {
-            Key hold{b, own->alpha};
-            set_flat_handles(keys.back(), hold);
-            keys.push_back(hold);
+          if (!plain) {
+            if (cohen_massaro) samples.add_span(a, b, curve, true);
+            else samples.add_span(a, b, curve, curve_at_many, true);
+            out.max_error = std::max(out.max_error, fit_span(keys, b, samples.value(samples.size() - 1), samples, tolerance * kFitMargin));
+            continue;
+          }
+          // A plain span is its own occurrence's weight alone: a ramp's keys or a hold, which no
+          // key is dropped from (so the curve need not be sampled there); or, cut by the range,
+          // a piece of one, fitted.
+          const Occurrence& o = *own->occurrence;
+          const bool rise = o.t1.count() == a && o.t2.count() == b, fall = o.t3.count() == a && o.t4.count() == b;
+          const bool hold = o.t2.count() <= a && b <= o.t3.count();
+          if (!rise && !fall && !hold) {
+            samples.add_span(a, b, [own](double t) { return CurvePoint{own->weight(t)}; }, false);
+            out.max_error = std::max(out.max_error, fit_span(keys, b, samples.value(samples.size() - 1), samples, tolerance * kFitMargin));
+            continue;
+          }
+          unsampled.emplace_back(a, b);
+          samples.add(b, own->weight(b));
+          if (hold) {
+            Key held{b, o.alpha};
+            set_flat_handles(keys.back(), held);
+            keys.push_back(held);
           } else {
-            out.max_error = std::max(out.max_error, fit_span(keys, b, curve(b).value, curve, tolerance * kFitMargin));
+            append_ramp(keys, ramps.rise(rise ? o.omega1 : o.omega2), a, b, o.alpha, fall);
           }
         }
-
-        cursor = members.cursor(knots.front());
-        auto gather = [&](double a, double b) {
-          if (!cohen_massaro) members.overlapping(cursor, a, b, nearby);
-        };
-        out.max_error = std::max(out.max_error, drop_needless_keys(keys, window_keys, gather, curve, tolerance));
+        out.max_error = std::max(out.max_error, drop_needless_keys(keys, window_keys, samples, tolerance, unsampled));
       }
       set_outer_handles(keys);
       out.key_count += keys.size();

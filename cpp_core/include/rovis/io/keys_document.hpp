@@ -22,9 +22,28 @@ class KeysDocument {
  public:
   KeysDocument(KeysFormat format, double fps);
 
-  // The next passage's tracks, utterance and keys; `where` places its spans, word indices and
-  // diagnostics in the whole text. Where its keys start at the time the previous passage's end,
-  // the two keys are one.
+  // One passage's part of the document, already written as text: the work of a passage, which
+  // any thread may do (format_passage) before the part joins the document in order (add).
+  struct ChannelPart {
+    std::string name, group;
+    Key first, last;     // they may meet the neighbouring passages' keys
+    std::string middle;  // the keys between them, formatted
+    std::size_t key_count = 0;
+  };
+  struct Part {
+    std::vector<ChannelPart> channels;
+    std::string words, syllables, phonemes, diagnostics;  // JSON objects, comma-separated
+    Seconds duration{0.0};
+    std::size_t word_count = 0;
+  };
+  // `where` places the passage's spans and diagnostics in the whole text; `words_before` counts
+  // the earlier passages' words, for its word indices.
+  static Part format_passage(KeysFormat format, const Tracks& tracks, const Utterance& u, const KeySet& keys, const TextPassage& where,
+                             std::size_t words_before);
+
+  // The next passage: where its keys start at the time the previous passage's end, the two
+  // keys are one.
+  void add(Part part);
   void add(const Tracks& tracks, const Utterance& u, const KeySet& keys, const TextPassage& where = {});
 
   // The whole document (JSON without a final newline), in pieces. Throws rovis::Error when a
@@ -35,13 +54,12 @@ class KeysDocument {
  private:
   struct ChannelSpill {
     std::string name, group;
-    Spill keys;           // Key records
+    Spill keys;           // the channel's keys as text
     bool held = false;    // `last` waits: the next passage may start with a key at its time
     Key last;
     std::size_t count = 0;
   };
-  void append_key(ChannelSpill& channel, const Key& key);
-  void append_timeline(const Tracks& t, const Utterance& u, const TextPassage& where);
+  void emit(ChannelSpill& channel, const Key& key);
 
   KeysFormat format_;
   double fps_;
@@ -53,9 +71,10 @@ class KeysDocument {
 };
 
 // `rovis tracks --keys` for the paper's model: `utf8` phonemized, animated and fitted a passage
-// at a time (about `passage_characters` code points each). Throws InputError for the text and
-// rovis::Error for the settings, as phonemize, animate and fit_keys do.
+// at a time (about `passage_characters` code points each), the fits on `threads` threads (0:
+// one per core; 1: all on the caller's). Throws InputError for the text and rovis::Error for the
+// settings, as phonemize, animate and fit_keys do.
 KeysDocument keys_document(std::string_view utf8, const AnimationSettings& settings, double tolerance, KeysFormat format, double fps,
-                           std::size_t passage_characters = 4096);
+                           std::size_t passage_characters = 4096, unsigned threads = 0);
 
 }  // namespace rovis

@@ -50,5 +50,7 @@ std::vector<Key> fit_samples(double rate, std::span<const float> values, double 
 // The keyed curve at `time`: cubic Bezier segments between keys (their handles a third of the
 // way, so time stays linear), constant before the first key and after the last.
 double evaluate_keys(const std::vector<Key>& keys, double time);
+// The segment between two neighbouring keys at `time` (a.time <= time <= b.time).
+double evaluate_segment(const Key& a, const Key& b, double time);
 
 }  // namespace rovis
