@@ -154,7 +154,7 @@ int tracks_command(int argc, char** argv) {
   settings.syllables_per_second = syllables_per_second;
   auto print_piece = [](std::string_view piece) { print(stdout, piece); };
   if (keys && timing.empty() && settings.model == rovis::Model::Paper) {
-    // A passage at a time: memory stays that of one passage, whatever the text's length.
+    // A passage at a time: memory stays that of a few passages, whatever the text's length.
     const rovis::KeysFormat keys_format = format == "json" ? rovis::KeysFormat::Json : rovis::KeysFormat::Csv;
     rovis::KeysDocument document = rovis::keys_document(text, settings, tolerance, keys_format, fps);
     text = std::string();  // its passages are done with

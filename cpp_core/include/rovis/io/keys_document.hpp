@@ -1,7 +1,7 @@
 #pragma once
 // Exporter: the document of `rovis tracks --keys` (JSON or CSV, schema in docs/tracks.md),
 // written a passage at a time. Each channel's keys and the timeline wait in spill files until
-// the end, so a long text needs the memory of one passage, not of the whole document.
+// the end, so a long text needs the memory of a few passages, not of the whole document.
 #include <cstddef>
 #include <functional>
 #include <string>
