@@ -298,7 +298,7 @@ class Tables {
   }
 
   // One infinitive per line, ending in i: the project's verbs.tsv and the list the build derives
-  // from hunspell-ro (cmake/hunspell_verbs.cmake).
+  // from hunspell-ro (cmake/hunspell_verbs.py).
   void load_verbs(std::string_view file) {
     for (const auto& row : parse_tsv(require_embedded_file(file))) {
       if (row.fields.size() != 1) throw DataError(file, row.line, "one verb per line");

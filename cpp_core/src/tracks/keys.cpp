@@ -21,11 +21,16 @@ constexpr int kMaxSplits = 64;  // splits at the worst point can be lopsided: ro
 // The fit aims inside the tolerance, so that the curve between check points keeps within it.
 constexpr double kFitMargin = 0.8;
 
+// The segment from `a` to `b` at `s` of the way (handles at the thirds: time is linear in s).
+double bezier_at(const Key& a, const Key& b, double s) {
+  const double u = 1.0 - s;
+  return u * u * (u * a.value + 3 * s * a.right_value) + s * s * (3 * u * b.left_value + s * b.value);
+}
+
 double bezier(const Key& a, const Key& b, double time) {
   const double span = b.time - a.time;
   if (span <= 0.0) return b.value;
-  const double s = (time - a.time) / span, u = 1.0 - s;
-  return u * u * u * a.value + 3 * u * u * s * a.right_value + 3 * u * s * s * b.left_value + s * s * s * b.value;
+  return bezier_at(a, b, (time - a.time) / span);
 }
 
 // Handles at the thirds, so that time stays linear along the segment and only the two inner
@@ -95,9 +100,8 @@ class CurveSamples {
     return {static_cast<std::size_t>(first - times_.begin()), static_cast<std::size_t>(last - times_.begin())};
   }
   std::size_t size() const { return times_.size(); }
+  double time(std::size_t i) const { return times_[i]; }
   double value(std::size_t i) const { return values_[i]; }
-  const double* times() const { return times_.data(); }
-  const double* values() const { return values_.data(); }
 
   // Where the curve is checked on a segment: evenly inside it, ends excluded.
   static int check_count(double span) { return std::max(static_cast<int>(std::ceil(span * kCheckRate)), kMinChecks); }
@@ -116,18 +120,18 @@ struct SegmentFit {
 // Fits the Bezier from `a` to `b` to the curve's points between them: least squares on the two
 // inner handle heights. With fewer than two points (two neighbouring check points, after a
 // split) the segment is the straight line, as the curve is between such close points.
-SegmentFit fit_segment(Key& a, Key& b, const double* times, const double* values, std::size_t n,
-                       double give_up_above = std::numeric_limits<double>::infinity()) {
+SegmentFit fit_segment(Key& a, Key& b, const CurveSamples& curve, double give_up_above = std::numeric_limits<double>::infinity()) {
+  const auto [first, last] = curve.inside(a.time, b.time);
   const double span = b.time - a.time, per_span = span > 0.0 ? 1.0 / span : 0.0;
   double s11 = 0, s12 = 0, s22 = 0, r1 = 0, r2 = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double s = (times[i] - a.time) * per_span, u = 1.0 - s;
+  for (std::size_t i = first; i < last; ++i) {
+    const double s = (curve.time(i) - a.time) * per_span, u = 1.0 - s;
     const double b1 = 3 * u * u * s, b2 = 3 * u * s * s;
-    const double rest = values[i] - u * u * u * a.value - s * s * s * b.value;
+    const double rest = curve.value(i) - u * u * u * a.value - s * s * s * b.value;
     s11 += b1 * b1, s12 += b1 * b2, s22 += b2 * b2, r1 += b1 * rest, r2 += b2 * rest;
   }
   const double det = s11 * s22 - s12 * s12;
-  if (n >= 2 && det > 0.0) {
+  if (last - first >= 2 && det > 0.0) {
     set_flat_handles(a, b);
     a.right_value = (r1 * s22 - r2 * s12) / det;
     b.left_value = (r2 * s11 - r1 * s12) / det;
@@ -135,19 +139,13 @@ SegmentFit fit_segment(Key& a, Key& b, const double* times, const double* values
     set_flat_handles(a, b, (b.value - a.value) * per_span, (b.value - a.value) * per_span);
   }
   SegmentFit fit;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double s = (times[i] - a.time) * per_span, u = 1.0 - s;
-    const double keyed = u * u * (u * a.value + 3 * s * a.right_value) + s * s * (3 * u * b.left_value + s * b.value);
-    if (const double error = std::abs(keyed - values[i]); error > fit.worst) {
-      fit.worst = error, fit.worst_time = times[i], fit.worst_value = values[i];
+  for (std::size_t i = first; i < last; ++i) {
+    if (const double error = std::abs(bezier_at(a, b, (curve.time(i) - a.time) * per_span) - curve.value(i)); error > fit.worst) {
+      fit.worst = error, fit.worst_time = curve.time(i), fit.worst_value = curve.value(i);
       if (error > give_up_above) break;  // a try that has failed: where it fails worst is not needed
     }
   }
   return fit;
-}
-SegmentFit fit_segment(Key& a, Key& b, const CurveSamples& curve, double give_up_above = std::numeric_limits<double>::infinity()) {
-  const auto [first, last] = curve.inside(a.time, b.time);
-  return fit_segment(a, b, curve.times() + first, curve.values() + first, last - first, give_up_above);
 }
 
 // Fits the curve from the last key to a key at `b_time`, splitting at the worst point (often a
@@ -173,7 +171,7 @@ double drop_needless_keys(std::vector<Key>& keys, std::size_t first, const Curve
   std::size_t anchor = first, next_unsampled = 0;
   for (std::size_t k = first + 1; k < keys.size(); ++k) {
     while (next_unsampled < unsampled.size() && unsampled[next_unsampled].second <= keys[anchor].time) ++next_unsampled;
-    const bool sampled = k + 1 >= keys.size() || next_unsampled == unsampled.size() || unsampled[next_unsampled].first >= keys[k + 1].time;
+    const bool sampled = next_unsampled == unsampled.size() || (k + 1 < keys.size() && unsampled[next_unsampled].first >= keys[k + 1].time);
     if (k + 1 < keys.size() && sampled) {
       Key a = keys[anchor], b = keys[k + 1];
       if (const SegmentFit merged = fit_segment(a, b, curve, tolerance * kFitMargin); merged.worst <= tolerance * kFitMargin) {
