@@ -30,8 +30,19 @@
 
 #include <vector>
 #endif
+#ifdef __linux__
+#include <fcntl.h>
+#endif
 
 namespace {
+// A long document through a pipe goes in pieces of the pipe's size, each a switch to the reader:
+// on Linux the pipe is made 1 MiB (as far as the system allows; nothing else changes if not).
+void widen_output_pipe() {
+#ifdef __linux__
+  ::fcntl(1, F_SETPIPE_SZ, 1 << 20);
+#endif
+}
+
 constexpr std::string_view kUsage =
     "usage: rovis [--help] [--version] COMMAND [ARGS]\n"
     "\n"
@@ -152,13 +163,14 @@ int tracks_command(int argc, char** argv) {
   settings.rate = rate;
   settings.model = rovis::parse_model(model);
   settings.syllables_per_second = syllables_per_second;
-  auto print_piece = [](std::string_view piece) { print(stdout, piece); };
   if (keys && timing.empty() && settings.model == rovis::Model::Paper) {
     // A passage at a time: memory stays that of a few passages, whatever the text's length.
     const rovis::KeysFormat keys_format = format == "json" ? rovis::KeysFormat::Json : rovis::KeysFormat::Csv;
     rovis::KeysDocument document = rovis::keys_document(text, settings, tolerance, keys_format, fps);
     text = std::string();  // its passages are done with
-    document.write(print_piece);
+    widen_output_pipe();
+    std::fflush(stdout);
+    document.write_to(::fileno(stdout), "standard output");
     if (keys_format == rovis::KeysFormat::Json) print(stdout, "\n");
     return 0;
   }

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -209,6 +211,42 @@ TEST(WriteFile, KeepsLinksModesAndSpecialFilesAndLeavesNothingBehind) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("missing/a.json"), std::string::npos) << e.what();
   }
+}
+
+// A spill copied to a file or a pipe (sendfile on Linux) is everything appended, in order: the
+// part in the temporary file, then the part still in memory.
+TEST(Spill, CopiesEverythingAppendedToAFileOrAPipe) {
+  const fs::path dir = scratch_folder();
+  Spill spill(100);  // past 100 bytes in memory it goes to its file
+  std::string appended;
+  for (int k = 0; k < 5000; ++k) {
+    const std::string piece = "{\"key\":" + std::to_string(k * 7919 % 1000) + "},";
+    spill.append(piece);
+    appended += piece;
+  }
+  spill.append("tail");  // below the memory limit: still in memory
+  appended += "tail";
+  ASSERT_EQ(spill.size(), appended.size());
+  for (int copy = 0; copy < 2; ++copy) {  // a spill can be copied more than once
+    const int fd = ::open((dir / "copy").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    ASSERT_GE(fd, 0);
+    spill.copy_to(fd, dir / "copy");
+    ::close(fd);
+    EXPECT_EQ(content_of(dir / "copy"), appended);
+  }
+  ASSERT_EQ(::mkfifo((dir / "pipe").c_str(), 0600), 0);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const int fd = ::open((dir / "pipe").c_str(), O_WRONLY);
+    spill.copy_to(fd, dir / "pipe");
+    ::_exit(0);
+  }
+  EXPECT_EQ(content_of(dir / "pipe"), appended);
+  ::waitpid(child, nullptr, 0);
+  std::string read_back;
+  spill.read([&](const char* data, std::size_t size) { read_back.append(data, size); });
+  EXPECT_EQ(read_back, appended) << "read after copy_to still reads it all";
 }
 
 TEST(Version, IsSemanticVersionFromBlInfo) {

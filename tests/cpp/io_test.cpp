@@ -88,7 +88,7 @@ TEST(AnimationExport, KeysCsvHasOneRowPerKeyInSeconds) {
       for (const double expected : {k.time, k.value, k.left_time, k.left_value, k.right_time, k.right_value}) {
         std::string field;
         std::getline(fields, field, ',');
-        EXPECT_NEAR(std::stod(field), expected, 1e-9) << lines[row - 1];
+        EXPECT_NEAR(std::stod(field), expected, 5e-7 + 1e-12) << lines[row - 1];  // six decimals
       }
     }
 }
@@ -202,6 +202,9 @@ nlohmann::json keys_document_json(std::string_view text, const AnimationSettings
   return nlohmann::json::parse(keys_document(text, settings, 0.01, KeysFormat::Json, 24.0, passage_characters).str());
 }
 
+// Times as the document writes them: six decimals, with the passages' sums a billionth apart.
+constexpr double kWrittenTimes = 5e-7 + 1e-9;
+
 void expect_whole_text_animation(const AnimationSettings& settings) {
   const std::vector<TextPassage> passages = split_into_passages(kPassagesText, 1);
   ASSERT_GE(passages.size(), 8u) << "a cut at nearly every sentence end";
@@ -211,21 +214,21 @@ void expect_whole_text_animation(const AnimationSettings& settings) {
   const Utterance u = phonemize(kPassagesText);
   const Tracks whole = animate(u, settings);
   const nlohmann::json doc = keys_document_json(kPassagesText, settings, 1);
-  EXPECT_NEAR(doc["duration"].get<double>(), whole.duration.count(), 1e-9);
+  EXPECT_NEAR(doc["duration"].get<double>(), whole.duration.count(), kWrittenTimes);
 
   const auto& words = doc["timeline"]["words"];
   ASSERT_EQ(words.size(), whole.words.size());
   for (std::size_t w = 0; w < words.size(); ++w) {
     EXPECT_EQ(words[w]["text"], whole.words[w].text);
-    EXPECT_NEAR(words[w]["start"].get<double>(), whole.words[w].start.count(), 1e-9) << whole.words[w].text;
-    EXPECT_NEAR(words[w]["end"].get<double>(), whole.words[w].end.count(), 1e-9) << whole.words[w].text;
+    EXPECT_NEAR(words[w]["start"].get<double>(), whole.words[w].start.count(), kWrittenTimes) << whole.words[w].text;
+    EXPECT_NEAR(words[w]["end"].get<double>(), whole.words[w].end.count(), kWrittenTimes) << whole.words[w].text;
     EXPECT_EQ(words[w]["span"][0], whole.words[w].span.begin);
   }
   const auto& phonemes = doc["timeline"]["phonemes"];
   ASSERT_EQ(phonemes.size(), whole.phonemes.size());
   for (std::size_t p = 0; p < phonemes.size(); ++p) {
     const Phoneme& ph = u.phonemes[whole.phonemes[p].phoneme];
-    EXPECT_NEAR(phonemes[p]["start"].get<double>(), whole.phonemes[p].start.count(), 1e-9);
+    EXPECT_NEAR(phonemes[p]["start"].get<double>(), whole.phonemes[p].start.count(), kWrittenTimes);
     EXPECT_EQ(phonemes[p]["span"][0], ph.source.begin);
     if (ph.phoneme_class != PhonemeClass::Pause) {
       EXPECT_EQ(phonemes[p]["word"], ph.word);
@@ -285,9 +288,9 @@ TEST(Passages, TheDocumentIsTheSameOnAnyNumberOfThreads) {
   }
 }
 
-// Numbers are written to nine decimals: each key reads back within half a billionth of what the
+// Numbers are written to six decimals: each key reads back within half a millionth of what the
 // fit made, and whole numbers keep ".0" in JSON.
-TEST(Passages, KeysReadBackWithinHalfABillionth) {
+TEST(Passages, KeysReadBackWithinHalfAMillionth) {
   const Utterance u = phonemize(kPassagesText);
   const Tracks t = animate(u);
   const KeySet keys = fit_keys(t);
@@ -303,7 +306,7 @@ TEST(Passages, KeysReadBackWithinHalfABillionth) {
       for (const auto& [read, made] : {std::pair{w["time"], key.time}, {w["value"], key.value}, {w["left"][0], key.left_time},
                                        {w["left"][1], key.left_value}, {w["right"][0], key.right_time}, {w["right"][1], key.right_value}}) {
         ASSERT_TRUE(read.is_number_float()) << "every number has a decimal point";
-        EXPECT_NEAR(read.get<double>(), made, 5e-10);
+        EXPECT_NEAR(read.get<double>(), made, 5e-7 + 1e-12);
       }
     }
   }

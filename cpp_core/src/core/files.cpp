@@ -12,6 +12,9 @@
 #include <windows.h>
 #else
 #include <dlfcn.h>
+#ifdef __linux__
+#include <sys/sendfile.h>
+#endif
 #include <unistd.h>
 #endif
 
@@ -237,6 +240,28 @@ void Spill::read(const std::function<void(const char*, std::size_t)>& sink, std:
     std::fseek(file_, 0, SEEK_END);
   }
   if (!buffer_.empty()) sink(buffer_.data(), buffer_.size());
+}
+
+void Spill::copy_to(int descriptor, const fs::path& path) const {
+  auto write = [&](const char* data, std::size_t size) { write_all(descriptor, data, size, path); };
+#ifdef __linux__
+  if (file_ != nullptr) {
+    if (std::fflush(file_) != 0) throw Error("cannot read a temporary file back: " + reason());
+    const std::size_t spilled = size_ - buffer_.size();
+    off_t offset = 0;
+    while (static_cast<std::size_t>(offset) < spilled) {
+      const ssize_t n = ::sendfile(descriptor, ::fileno(file_), &offset, spilled - static_cast<std::size_t>(offset));
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0 && offset == 0 && (errno == EINVAL || errno == ENOSYS)) break;  // a descriptor sendfile cannot write: read below
+      if (n <= 0) throw Error("cannot write " + path.string() + ": " + reason());
+    }
+    if (static_cast<std::size_t>(offset) == spilled) {
+      if (!buffer_.empty()) write(buffer_.data(), buffer_.size());
+      return;
+    }
+  }
+#endif
+  read(write);
 }
 
 #ifdef _WIN32

@@ -10,40 +10,56 @@
 #include <future>
 #include <thread>
 
+#include "rovis/core/files.hpp"
 #include "rovis/core/limits.hpp"
 #include "rovis/io/json_export.hpp"
 
 namespace rovis {
 namespace {
 
+// Two decimal digits at a time.
+constexpr char kDigitPairs[] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+
 // A number as the keys document writes it, at `p` (room for 32 characters); returns its end.
-// Rounded to nine decimals (a nanosecond, a billionth of a weight: far below the key tolerance
-// and the floats Blender keeps), trailing zeros cut; in JSON whole numbers keep ".0", so that
-// readers see the same type every time. Integer digits rather than a general double-to-text:
-// the document holds millions of numbers.
+// Rounded to six decimals, trailing zeros cut: a microsecond and a millionth of a weight, which
+// move a key's curve by a ten-thousandth of the 0.01 tolerance at most, and finer than Blender's
+// float frames past the first minutes. In JSON whole numbers keep ".0", so that readers see the
+// same type every time. Integer digits rather than a general double-to-text: the document holds
+// millions of numbers.
 char* put_number(char* p, double x, bool json) {
   if (!(std::abs(x) < 1e9)) {  // beyond any time or weight RoVis makes; and NaN
     char* end = std::to_chars(p, p + 32, x).ptr;
     if (json && std::find_if(p, end, [](char c) { return c == '.' || c == 'e' || c == 'n' || c == 'i'; }) == end) *end++ = '.', *end++ = '0';
     return end;
   }
-  const double scaled = x * 1e9;
-  auto billionths = static_cast<long long>(scaled < 0.0 ? scaled - 0.5 : scaled + 0.5);
-  if (billionths == 0) return std::copy_n(json ? "0.0" : "0", json ? 3 : 1, p);
-  if (billionths < 0) *p++ = '-', billionths = -billionths;
-  p = std::to_chars(p, p + 16, static_cast<unsigned long long>(billionths) / 1'000'000'000u).ptr;
-  auto fraction = static_cast<std::uint32_t>(static_cast<unsigned long long>(billionths) % 1'000'000'000u);
+  const double scaled = x * 1e6;
+  auto millionths = static_cast<long long>(scaled < 0.0 ? scaled - 0.5 : scaled + 0.5);
+  if (millionths == 0) {
+    *p++ = '0';
+    if (json) *p++ = '.', *p++ = '0';
+    return p;
+  }
+  if (millionths < 0) *p++ = '-', millionths = -millionths;
+  const auto magnitude = static_cast<unsigned long long>(millionths);
+  auto whole = static_cast<std::uint32_t>(magnitude / 1'000'000u);
+  auto fraction = static_cast<std::uint32_t>(magnitude % 1'000'000u);
+  if (whole < 10) *p++ = static_cast<char>('0' + whole);
+  else if (whole < 100) std::memcpy(p, kDigitPairs + 2 * whole, 2), p += 2;
+  else p = std::to_chars(p, p + 16, whole).ptr;
   if (fraction == 0 && !json) return p;
   *p++ = '.';
-  // Nine digits, two at a time from the end, then the trailing zeros cut (one digit stays).
-  static constexpr char kPairs[] =
-      "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
-      "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
-      "8081828384858687888990919293949596979899";
-  for (int d = 7; d > 0; d -= 2, fraction /= 100) std::memcpy(p + d, kPairs + 2 * (fraction % 100), 2);
-  p[0] = static_cast<char>('0' + fraction);
-  char* end = p + 9;
-  while (end > p + 1 && end[-1] == '0') --end;
+  if (fraction == 0) return *p++ = '0', p;
+  // The trailing zeros cut first, then the digits left, two at a time from the end.
+  int digits = 6;
+  while (fraction % 10 == 0) fraction /= 10, --digits;
+  char* end = p + digits;
+  char* q = end;
+  for (; fraction >= 10; fraction /= 100) q -= 2, std::memcpy(q, kDigitPairs + 2 * (fraction % 100), 2);
+  if (q > p) *--q = static_cast<char>('0' + fraction);
+  while (q > p) *--q = '0';  // leading zeros of the fraction, as in 0.05
   return end;
 }
 
@@ -260,6 +276,15 @@ void KeysDocument::add(const Tracks& t, const Utterance& u, const KeySet& keys, 
 }
 
 void KeysDocument::write(const std::function<void(std::string_view)>& sink) {
+  write(sink, [&](const Spill& s) { s.read([&](const char* data, std::size_t size) { sink(std::string_view(data, size)); }); });
+}
+
+void KeysDocument::write_to(int descriptor, const std::filesystem::path& path) {
+  write([&](std::string_view text) { write_all(descriptor, text.data(), text.size(), path); },
+        [&](const Spill& s) { s.copy_to(descriptor, path); });
+}
+
+void KeysDocument::write(const std::function<void(std::string_view)>& sink, const std::function<void(const Spill&)>& copy_spill) {
   for (ChannelSpill& c : channels_)
     if (c.held) {
       emit(c, c.last);
@@ -272,7 +297,7 @@ void KeysDocument::write(const std::function<void(std::string_view)>& sink) {
   };
   auto copy = [&](const Spill& s) {
     flush();
-    s.read([&](const char* data, std::size_t size) { sink(std::string_view(data, size)); });
+    copy_spill(s);
   };
 
   if (format_ == KeysFormat::Csv) {

@@ -284,6 +284,20 @@ struct GroupOccurrence {
     if (t <= t3) return alpha;
     return alpha * RiseTables::at(fall, (t4 - t) * fall_rate);  // the mirrored rise
   }
+
+  // `use(j, weight)` for each of the ascending `times` where the weight is not 0, as weight()
+  // gives it: the rise, hold and fall found by search, so that each runs without a test per time.
+  template <typename Use>
+  void weights(const double* times, std::size_t n, const Use& use) const {
+    const double* end = times + n;
+    const double* rise_from = std::upper_bound(times, end, t1);
+    const double* fall_to = std::max(rise_from, std::lower_bound(rise_from, end, t4));
+    const double* hold_from = std::clamp(std::lower_bound(rise_from, fall_to, t2), rise_from, fall_to);
+    const double* fall_from = std::clamp(std::upper_bound(hold_from, fall_to, t3), hold_from, fall_to);
+    for (const double* t = rise_from; t < hold_from; ++t) use(static_cast<std::size_t>(t - times), alpha * RiseTables::at(rise, (*t - t1) * rise_rate));
+    for (const double* t = hold_from; t < fall_from; ++t) use(static_cast<std::size_t>(t - times), alpha);
+    for (const double* t = fall_from; t < fall_to; ++t) use(static_cast<std::size_t>(t - times), alpha * RiseTables::at(fall, (t4 - *t) * fall_rate));
+  }
 };
 
 // A group's occurrences in buckets of similar length, each in time order: what overlaps a span
@@ -447,11 +461,13 @@ KeySet fit_keys(const Tracks& tracks, double tolerance, KeyRange range) {
           for (; i < nearby.size() && nearby[i].channel == channel; ++i) {
             const GroupOccurrence& m = nearby[i];
             const int rank = static_cast<int>(i - first);
-            for (std::size_t j = 0; j < n; ++j)
-              if (const double w = m.weight(times[j]); w > strongest[j]) {
-                strongest[j] = w;
-                if (channel == c) winner[j] = rank;
-              }
+            if (channel == c) {
+              m.weights(times, n, [&](std::size_t j, double w) {
+                if (w > strongest[j]) strongest[j] = w, winner[j] = rank;
+              });
+            } else {
+              m.weights(times, n, [&](std::size_t j, double w) { strongest[j] = std::max(strongest[j], w); });
+            }
           }
           for (std::size_t j = 0; j < n; ++j) total[j] += strongest[j];
           if (nearby[first].priority)
@@ -461,11 +477,24 @@ KeySet fit_keys(const Tracks& tracks, double tolerance, KeyRange range) {
         for (std::size_t j = 0; j < n; ++j) points[j] = normalized(raw[j], total[j], kept[j], winner[j]);
       };
 
+      // The same at one time (the corner bisection's many calls), without the per-time vectors.
       auto curve = [&](double t) -> CurvePoint {
         if (cohen_massaro) return {tracks.cohen_massaro_share(c, Seconds{t}), tracks.dominance_centres_before(Seconds{t})};
-        CurvePoint p;
-        curve_at_many(&t, 1, &p);
-        return p;
+        double sum = 0.0, sum_kept = 0.0, own = 0.0;
+        int own_winner = 0;
+        for (std::size_t i = 0; i < nearby.size();) {
+          const std::size_t channel = nearby[i].channel, first = i;
+          double best = 0.0;
+          for (; i < nearby.size() && nearby[i].channel == channel; ++i)
+            if (const double w = nearby[i].weight(t); w > best) {
+              best = w;
+              if (channel == c) own_winner = static_cast<int>(i - first);
+            }
+          sum += best;
+          if (nearby[first].priority) sum_kept += best;
+          if (channel == c) own = best;
+        }
+        return normalized(own, sum, sum_kept, own_winner);
       };
 
       std::vector<double> knots;

@@ -41,6 +41,10 @@ class Spill {
   // Everything appended, in order, in pieces whose sizes are multiples of `unit` (a record's
   // size, when whole records were appended). Throws rovis::Error when the temporary file cannot be read back.
   void read(const std::function<void(const char* data, std::size_t size)>& sink, std::size_t unit = 1) const;
+  // Everything appended, to `descriptor` (named `path` in errors). On Linux the temporary file
+  // goes by sendfile, without passing through this process's memory: a long document's keys are
+  // most of its time to write.
+  void copy_to(int descriptor, const std::filesystem::path& path) const;
 
  private:
   std::size_t memory_limit_;

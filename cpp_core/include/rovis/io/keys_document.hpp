@@ -3,6 +3,7 @@
 // written a passage at a time. Each channel's keys and the timeline wait in spill files until
 // the end, so a long text needs the memory of a few passages, not of the whole document.
 #include <cstddef>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <string_view>
@@ -49,6 +50,9 @@ class KeysDocument {
   // The whole document (JSON without a final newline), in pieces. Throws rovis::Error when a
   // spill file cannot be read back.
   void write(const std::function<void(std::string_view)>& sink);
+  // The same, straight to a file descriptor (`path` names it in errors): the spilled keys go
+  // without passing through memory where the system allows (Spill::copy_to).
+  void write_to(int descriptor, const std::filesystem::path& path);
   std::string str();
 
  private:
@@ -60,6 +64,8 @@ class KeysDocument {
     std::size_t count = 0;
   };
   void emit(ChannelSpill& channel, const Key& key);
+  // The document: its own text to `sink`, the spills' by `copy`.
+  void write(const std::function<void(std::string_view)>& sink, const std::function<void(const Spill&)>& copy);
 
   KeysFormat format_;
   double fps_;
