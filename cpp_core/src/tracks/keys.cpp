@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <utility>
@@ -54,7 +55,7 @@ struct CurvePoint {
 // drop try of the stretch reads these points; none evaluates the curve again.
 class CurveSamples {
  public:
-  void clear() { times_.clear(), values_.clear(); }
+  void clear() { times_.clear(), values_.clear(), failed_fits_.clear(); }
   void add(double time, double value) { times_.push_back(time), values_.push_back(value); }
 
   // The span (a, b) of a curve: its check points and corners, then b itself (the point at a is
@@ -102,12 +103,24 @@ class CurveSamples {
   std::size_t size() const { return times_.size(); }
   double time(std::size_t i) const { return times_[i]; }
   double value(std::size_t i) const { return values_[i]; }
+  const double* times() const { return times_.data(); }
+  const double* values() const { return values_.data(); }
 
   // Where the curve is checked on a segment: evenly inside it, ends excluded.
   static int check_count(double span) { return std::max(static_cast<int>(std::ceil(span * kCheckRate)), kMinChecks); }
 
+  // The segments from key time `a` to `b` that a fit found too far from these points and split:
+  // the same fit, tried again to drop the key between them, would fail again.
+  void note_failed_fit(double a, double b) { failed_fits_.emplace_back(a, b), failed_sorted_ = false; }
+  bool fit_failed(double a, double b) {
+    if (!failed_sorted_) std::sort(failed_fits_.begin(), failed_fits_.end()), failed_sorted_ = true;
+    return std::binary_search(failed_fits_.begin(), failed_fits_.end(), std::pair{a, b});
+  }
+
  private:
   std::vector<double> times_, values_;
+  std::vector<std::pair<double, double>> failed_fits_;
+  bool failed_sorted_ = true;
   std::vector<double> span_times_;  // scratch for add_span
   std::vector<CurvePoint> span_points_;
 };
@@ -123,11 +136,24 @@ struct SegmentFit {
 SegmentFit fit_segment(Key& a, Key& b, const CurveSamples& curve, double give_up_above = std::numeric_limits<double>::infinity()) {
   const auto [first, last] = curve.inside(a.time, b.time);
   const double span = b.time - a.time, per_span = span > 0.0 ? 1.0 / span : 0.0;
-  double s11 = 0, s12 = 0, s22 = 0, r1 = 0, r2 = 0;
-  for (std::size_t i = first; i < last; ++i) {
-    const double s = (curve.time(i) - a.time) * per_span, u = 1.0 - s;
+  // The normal equations' sums, two points at a time (most of a fit's work): GCC's and Clang's
+  // vectors of two doubles, which every x86-64 and ARM64 has.
+  using Pair = double __attribute__((vector_size(16)));
+  Pair s11v{}, s12v{}, s22v{}, r1v{}, r2v{};
+  std::size_t next = first;
+  for (; next + 2 <= last; next += 2) {
+    Pair t, y;
+    std::memcpy(&t, curve.times() + next, sizeof t), std::memcpy(&y, curve.values() + next, sizeof y);
+    const Pair s = (t - a.time) * per_span, u = 1.0 - s;
+    const Pair b1 = 3 * u * u * s, b2 = 3 * u * s * s;
+    const Pair rest = y - u * u * u * a.value - s * s * s * b.value;
+    s11v += b1 * b1, s12v += b1 * b2, s22v += b2 * b2, r1v += b1 * rest, r2v += b2 * rest;
+  }
+  double s11 = s11v[0] + s11v[1], s12 = s12v[0] + s12v[1], s22 = s22v[0] + s22v[1], r1 = r1v[0] + r1v[1], r2 = r2v[0] + r2v[1];
+  if (next < last) {  // an odd point left
+    const double s = (curve.time(next) - a.time) * per_span, u = 1.0 - s;
     const double b1 = 3 * u * u * s, b2 = 3 * u * s * s;
-    const double rest = curve.value(i) - u * u * u * a.value - s * s * s * b.value;
+    const double rest = curve.value(next) - u * u * u * a.value - s * s * s * b.value;
     s11 += b1 * b1, s12 += b1 * b2, s22 += b2 * b2, r1 += b1 * rest, r2 += b2 * rest;
   }
   const double det = s11 * s22 - s12 * s12;
@@ -150,10 +176,11 @@ SegmentFit fit_segment(Key& a, Key& b, const CurveSamples& curve, double give_up
 
 // Fits the curve from the last key to a key at `b_time`, splitting at the worst point (often a
 // corner) while it strays more than `tolerance`. Appends the keys; returns the worst error.
-double fit_span(std::vector<Key>& keys, double b_time, double b_value, const CurveSamples& curve, double tolerance, int depth = 0) {
+double fit_span(std::vector<Key>& keys, double b_time, double b_value, CurveSamples& curve, double tolerance, int depth = 0) {
   Key a = keys.back(), b{b_time, b_value};
   const SegmentFit fit = fit_segment(a, b, curve);
   if (fit.worst > tolerance && depth < kMaxSplits) {
+    curve.note_failed_fit(a.time, b.time);
     const double left = fit_span(keys, fit.worst_time, fit.worst_value, curve, tolerance, depth + 1);
     return std::max(left, fit_span(keys, b_time, b_value, curve, tolerance, depth + 1));
   }
@@ -164,15 +191,16 @@ double fit_span(std::vector<Key>& keys, double b_time, double b_value, const Cur
 
 // Drops every key from `first` + 1 on that the curve can do without: one segment over both of
 // its own, refitted, that stays within the tolerance at the curve's points. No segment is
-// refitted over the `unsampled` spans (in time order), where the curve has no points.
-double drop_needless_keys(std::vector<Key>& keys, std::size_t first, const CurveSamples& curve, double tolerance,
+// refitted over the `unsampled` spans (in time order), where the curve has no points, nor
+// where the same segment's fit has failed already.
+double drop_needless_keys(std::vector<Key>& keys, std::size_t first, CurveSamples& curve, double tolerance,
                           const std::vector<std::pair<double, double>>& unsampled = {}) {
   double worst = 0.0;
   std::size_t anchor = first, next_unsampled = 0;
   for (std::size_t k = first + 1; k < keys.size(); ++k) {
     while (next_unsampled < unsampled.size() && unsampled[next_unsampled].second <= keys[anchor].time) ++next_unsampled;
     const bool sampled = next_unsampled == unsampled.size() || (k + 1 < keys.size() && unsampled[next_unsampled].first >= keys[k + 1].time);
-    if (k + 1 < keys.size() && sampled) {
+    if (k + 1 < keys.size() && sampled && !curve.fit_failed(keys[anchor].time, keys[k + 1].time)) {
       Key a = keys[anchor], b = keys[k + 1];
       if (const SegmentFit merged = fit_segment(a, b, curve, tolerance * kFitMargin); merged.worst <= tolerance * kFitMargin) {
         worst = std::max(worst, merged.worst);
