@@ -48,6 +48,9 @@ void set_flat_handles(Key& a, Key& b, double m0 = 0.0, double m1 = 0.0) {
 struct CurvePoint {
   double value = 0.0;
   int regime = 0;
+  // Where a curve's regime is eq. 5's branch (regime % 3: 0 at a group total of at most 1, 1
+  // above it), that total; NaN elsewhere.
+  double total = std::numeric_limits<double>::quiet_NaN();
 };
 
 // The true curve of one stretch (a channel's window), evaluated once where the fits check it: at
@@ -76,8 +79,17 @@ class CurveSamples {
       if (corners && span_points_[i].regime != span_points_[i - 1].regime) {
         // The error is largest at a corner, which the check points straddle: bisect to the
         // change, to 10 microseconds.
-        const int before = span_points_[i - 1].regime;
+        const CurvePoint &p0 = span_points_[i - 1], &p1 = span_points_[i];
+        const int before = p0.regime;
         double lo = span_times_[i - 1], hi = t;
+        if (p0.regime / 3 == p1.regime / 3 && p0.regime % 3 + p1.regime % 3 == 1 && std::isfinite(p0.total) && std::isfinite(p1.total) &&
+            p0.total != p1.total) {
+          // Only eq. 5's branch changes, where the group's total, smooth there, crosses 1: look
+          // 10 microseconds around where the straight line between the two crosses first.
+          const double guess = lo + (hi - lo) * (1.0 - p0.total) / (p1.total - p0.total);
+          for (const double probe : {guess - 5e-6, guess + 5e-6})
+            if (probe > lo && probe < hi) (curve(probe).regime == before ? lo : hi) = probe;
+        }
         while (hi - lo > 1e-5) {
           const double mid = 0.5 * (lo + hi);
           (curve(mid).regime == before ? lo : hi) = mid;
@@ -473,9 +485,10 @@ KeySet fit_keys(const Tracks& tracks, double tolerance, KeyRange range) {
       // The channel's raw weight normalized with its group (eq. 5), from the strongest occurrence
       // of each channel: the branch taken and the own occurrence that wins make the regime.
       auto normalized = [&](double raw, double total, double kept, int winner) -> CurvePoint {
-        if (!group.normalized || total <= 1.0) return {raw, winner * 3};
-        if (kept >= 1.0) return {priority ? raw / kept : 0.0, winner * 3 + 2};
-        return {priority ? raw : raw * (1.0 - kept) / (total - kept), winner * 3 + 1};
+        if (!group.normalized) return {raw, winner * 3};
+        if (total <= 1.0) return {raw, winner * 3, total};
+        if (kept >= 1.0) return {priority ? raw / kept : 0.0, winner * 3 + 2, total};
+        return {priority ? raw : raw * (1.0 - kept) / (total - kept), winner * 3 + 1, total};
       };
       // At the times of one span, from `nearby` (sorted by channel): each occurrence's weights in
       // turn, then eq. 5 per time (a few times faster than a time at a time).
