@@ -316,6 +316,44 @@ TEST(Passages, KeysReadBackWithinHalfAMillionth) {
   EXPECT_EQ(channels.find("e-"), std::string::npos) << "no exponents: tiny handles are written as decimals";
 }
 
+// The same late in a long text, where times have up to five whole digits (a day is 86,400 s),
+// and for weights and handles of every sign and size the fit can give, in JSON and CSV.
+TEST(Passages, LateKeysReadBackWithinHalfAMillionth) {
+  const Utterance u = phonemize("Bună ziua! Ce mai faci?");
+  const Tracks t = animate(u);
+  const KeySet fitted = fit_keys(t);
+  for (const double offset : {0.0, 9.5, 99.25, 999.125, 12345.0, 86399.0}) {
+    KeySet keys = fitted;
+    std::size_t k = 0;
+    for (ChannelKeys& ck : keys.channels)
+      for (Key& key : ck.keys) {
+        const double scale = (++k % 3 == 0) ? -123.456789 : 1.0;  // negative and larger handles too
+        key.time += offset, key.left_time += offset, key.right_time += offset;
+        key.value *= scale, key.left_value *= scale, key.right_value *= scale;
+      }
+    const nlohmann::json doc = nlohmann::json::parse(animation_keys_to_json(t, u, keys, 24.0));
+    const auto lines = lines_of(animation_keys_to_csv(t, keys, 24.0));
+    std::size_t row = 2;
+    for (const ChannelKeys& ck : keys.channels) {
+      const auto& written = doc["channels"][ck.channel]["keys"];
+      ASSERT_EQ(written.size(), ck.keys.size());
+      for (std::size_t n = 0; n < ck.keys.size(); ++n, ++row) {
+        const Key& key = ck.keys[n];
+        const auto& w = written[n];
+        std::istringstream fields(lines.at(row));
+        std::string field;
+        std::getline(fields, field, ',');
+        for (const auto& [read, made] : {std::pair{w["time"], key.time}, {w["value"], key.value}, {w["left"][0], key.left_time},
+                                         {w["left"][1], key.left_value}, {w["right"][0], key.right_time}, {w["right"][1], key.right_value}}) {
+          EXPECT_NEAR(read.get<double>(), made, 5e-7 + 1e-9 * std::abs(made)) << offset;
+          std::getline(fields, field, ',');
+          EXPECT_NEAR(std::stod(field), made, 5e-7 + 1e-9 * std::abs(made)) << lines.at(row);
+        }
+      }
+    }
+  }
+}
+
 // The cuts are found reading the markup a window of lines at a time: small windows must find
 // the same passages (an emotion open over several lines is never cut), and an error in a later
 // window is named at its place in the whole text.

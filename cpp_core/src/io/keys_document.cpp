@@ -44,22 +44,25 @@ char* put_number(char* p, double x, bool json) {
   }
   if (millionths < 0) *p++ = '-', millionths = -millionths;
   const auto magnitude = static_cast<unsigned long long>(millionths);
-  auto whole = static_cast<std::uint32_t>(magnitude / 1'000'000u);
-  auto fraction = static_cast<std::uint32_t>(magnitude % 1'000'000u);
+  const auto whole = static_cast<std::uint32_t>(magnitude / 1'000'000u);
+  const auto fraction = static_cast<std::uint32_t>(magnitude % 1'000'000u);
+  auto pair = [](char* at, std::uint32_t two_digits) { std::memcpy(at, kDigitPairs + 2 * two_digits, 2); };
+  // The whole part, up to five digits without a loop (a day of speech is 86,400 s).
   if (whole < 10) *p++ = static_cast<char>('0' + whole);
-  else if (whole < 100) std::memcpy(p, kDigitPairs + 2 * whole, 2), p += 2;
+  else if (whole < 100) pair(p, whole), p += 2;
+  else if (whole < 1000) *p = static_cast<char>('0' + whole / 100), pair(p + 1, whole % 100), p += 3;
+  else if (whole < 10000) pair(p, whole / 100), pair(p + 2, whole % 100), p += 4;
+  else if (whole < 100000) *p = static_cast<char>('0' + whole / 10000), pair(p + 1, whole / 100 % 100), pair(p + 3, whole % 100), p += 5;
   else p = std::to_chars(p, p + 16, whole).ptr;
-  if (fraction == 0 && !json) return p;
+  if (fraction == 0) {
+    if (json) *p++ = '.', *p++ = '0';
+    return p;
+  }
+  // Six digits, then the trailing zeros cut (the fraction is not 0: a digit stays).
   *p++ = '.';
-  if (fraction == 0) return *p++ = '0', p;
-  // The trailing zeros cut first, then the digits left, two at a time from the end.
-  int digits = 6;
-  while (fraction % 10 == 0) fraction /= 10, --digits;
-  char* end = p + digits;
-  char* q = end;
-  for (; fraction >= 10; fraction /= 100) q -= 2, std::memcpy(q, kDigitPairs + 2 * (fraction % 100), 2);
-  if (q > p) *--q = static_cast<char>('0' + fraction);
-  while (q > p) *--q = '0';  // leading zeros of the fraction, as in 0.05
+  pair(p, fraction / 10000), pair(p + 2, fraction / 100 % 100), pair(p + 4, fraction % 100);
+  char* end = p + 6;
+  while (end[-1] == '0') --end;
   return end;
 }
 
