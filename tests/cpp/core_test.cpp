@@ -220,12 +220,14 @@ TEST(Spill, CopiesEverythingAppendedToAFileOrAPipe) {
   Spill spill(100);  // past 100 bytes in memory it goes to its file
   std::string appended;
   for (int k = 0; k < 5000; ++k) {
-    const std::string piece = "{\"key\":" + std::to_string(k * 7919 % 1000) + "},";
-    spill.append(piece);
+    std::string piece = "{\"key\":" + std::to_string(k * 7919 % 1000) + "},";
     appended += piece;
+    if (k % 3 == 0) spill.take(std::move(piece));  // a whole piece, kept as it is
+    else spill.append(piece);
   }
   spill.append("tail");  // below the memory limit: still in memory
-  appended += "tail";
+  spill.take(std::string("!"));
+  appended += "tail!";
   ASSERT_EQ(spill.size(), appended.size());
   for (int copy = 0; copy < 2; ++copy) {  // a spill can be copied more than once
     const int fd = ::open((dir / "copy").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);

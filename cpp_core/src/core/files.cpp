@@ -181,15 +181,30 @@ Spill::~Spill() {
 }
 
 Spill::Spill(Spill&& other) noexcept
-    : memory_limit_(other.memory_limit_), buffer_(std::move(other.buffer_)), file_(other.file_), size_(other.size_) {
+    : memory_limit_(other.memory_limit_), pieces_(std::move(other.pieces_)), last_piece_open_(other.last_piece_open_),
+      in_memory_(other.in_memory_), file_(other.file_), size_(other.size_) {
+  other.pieces_.clear();
+  other.in_memory_ = 0;
   other.file_ = nullptr;
   other.size_ = 0;
 }
 
 void Spill::append(const void* data, std::size_t size) {
-  size_ += size;
-  buffer_.append(static_cast<const char*>(data), size);
-  if (buffer_.size() < memory_limit_) return;
+  if (!last_piece_open_) pieces_.emplace_back(), last_piece_open_ = true;
+  pieces_.back().append(static_cast<const char*>(data), size);
+  size_ += size, in_memory_ += size;
+  spill_if_full();
+}
+
+void Spill::take(std::string&& piece) {
+  size_ += piece.size(), in_memory_ += piece.size();
+  pieces_.push_back(std::move(piece));
+  last_piece_open_ = false;
+  spill_if_full();
+}
+
+void Spill::spill_if_full() {
+  if (in_memory_ < memory_limit_) return;
   if (file_ == nullptr) {
     std::error_code error;
     const fs::path folder = fs::temp_directory_path(error);
@@ -217,9 +232,10 @@ void Spill::append(const void* data, std::size_t size) {
       throw Error("cannot open a temporary file in " + folder.string() + ": " + reason());
     }
   }
-  if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size())
-    throw Error("cannot write a temporary file (is the temporary folder full?): " + reason());
-  buffer_.clear();
+  for (const std::string& piece : pieces_)
+    if (std::fwrite(piece.data(), 1, piece.size(), file_) != piece.size())
+      throw Error("cannot write a temporary file (is the temporary folder full?): " + reason());
+  pieces_.clear(), last_piece_open_ = false, in_memory_ = 0;
 }
 
 void Spill::read(const std::function<void(const char*, std::size_t)>& sink, std::size_t unit) const {
@@ -239,7 +255,8 @@ void Spill::read(const std::function<void(const char*, std::size_t)>& sink, std:
     if (std::ferror(file_) != 0) throw Error("cannot read a temporary file back: " + reason());
     std::fseek(file_, 0, SEEK_END);
   }
-  if (!buffer_.empty()) sink(buffer_.data(), buffer_.size());
+  for (const std::string& piece : pieces_)
+    if (!piece.empty()) sink(piece.data(), piece.size());
 }
 
 void Spill::copy_to(int descriptor, const fs::path& path) const {
@@ -247,7 +264,7 @@ void Spill::copy_to(int descriptor, const fs::path& path) const {
 #ifdef __linux__
   if (file_ != nullptr) {
     if (std::fflush(file_) != 0) throw Error("cannot read a temporary file back: " + reason());
-    const std::size_t spilled = size_ - buffer_.size();
+    const std::size_t spilled = size_ - in_memory_;
     off_t offset = 0;
     while (static_cast<std::size_t>(offset) < spilled) {
       const ssize_t n = ::sendfile(descriptor, ::fileno(file_), &offset, spilled - static_cast<std::size_t>(offset));
@@ -256,7 +273,7 @@ void Spill::copy_to(int descriptor, const fs::path& path) const {
       if (n <= 0) throw Error("cannot write " + path.string() + ": " + reason());
     }
     if (static_cast<std::size_t>(offset) == spilled) {
-      if (!buffer_.empty()) write(buffer_.data(), buffer_.size());
+      for (const std::string& piece : pieces_) write(piece.data(), piece.size());
       return;
     }
   }

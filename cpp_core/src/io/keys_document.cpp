@@ -245,7 +245,7 @@ void KeysDocument::add(Part part) {
   if (channels_.size() != part.channels.size()) throw Error("every passage of a keys document must have the same channels");
   for (std::size_t i = 0; i < channels_.size(); ++i) {
     ChannelSpill& channel = channels_[i];
-    const ChannelPart& c = part.channels[i];
+    ChannelPart& c = part.channels[i];
     if (c.key_count == 0) continue;
     Key first = c.first;
     if (channel.held && channel.last.time == first.time) {
@@ -260,7 +260,7 @@ void KeysDocument::add(Part part) {
     channel.last = first;
     if (c.key_count == 1) continue;
     emit(channel, first);
-    channel.keys.append(c.middle);
+    channel.keys.take(std::move(c.middle));
     channel.count += c.key_count - 2;
     channel.last = c.last;
   }
@@ -269,7 +269,7 @@ void KeysDocument::add(Part part) {
                              {&diagnostics_, &part.diagnostics}}) {
     if (items->empty()) continue;
     if (list->size() > 0) list->append(",");
-    list->append(*items);
+    list->take(std::move(*items));
   }
   words_before_ += part.word_count;
 }

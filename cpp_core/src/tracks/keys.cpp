@@ -177,12 +177,22 @@ SegmentFit fit_segment(Key& a, Key& b, const CurveSamples& curve, double give_up
     set_flat_handles(a, b, (b.value - a.value) * per_span, (b.value - a.value) * per_span);
   }
   SegmentFit fit;
-  for (std::size_t i = first; i < last; ++i) {
-    if (const double error = std::abs(bezier_at(a, b, (curve.time(i) - a.time) * per_span) - curve.value(i)); error > fit.worst) {
+  // The distances, also two points at a time (bezier_at's formula), compared in order.
+  auto failed = [&](std::size_t i, double keyed) {
+    if (const double error = std::abs(keyed - curve.value(i)); error > fit.worst) {
       fit.worst = error, fit.worst_time = curve.time(i), fit.worst_value = curve.value(i);
-      if (error > give_up_above) break;  // a try that has failed: where it fails worst is not needed
+      return error > give_up_above;  // a try that has failed: where it fails worst is not needed
     }
+    return false;
+  };
+  for (next = first; next + 2 <= last; next += 2) {
+    Pair t;
+    std::memcpy(&t, curve.times() + next, sizeof t);
+    const Pair s = (t - a.time) * per_span, u = 1.0 - s;
+    const Pair keyed = u * u * (u * a.value + 3 * s * a.right_value) + s * s * (3 * u * b.left_value + s * b.value);
+    if (failed(next, keyed[0]) || failed(next + 1, keyed[1])) return fit;
   }
+  if (next < last) failed(next, bezier_at(a, b, (curve.time(next) - a.time) * per_span));
   return fit;
 }
 

@@ -11,6 +11,7 @@
 #include <functional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace rovis {
 
@@ -37,6 +38,8 @@ class Spill {
 
   void append(const void* data, std::size_t size);
   void append(std::string_view text) { append(text.data(), text.size()); }
+  // A whole piece, kept as it is until it goes to the file: no copy of a passage's keys.
+  void take(std::string&& piece);
   std::size_t size() const { return size_; }
   // Everything appended, in order, in pieces whose sizes are multiples of `unit` (a record's
   // size, when whole records were appended). Throws rovis::Error when the temporary file cannot be read back.
@@ -47,8 +50,12 @@ class Spill {
   void copy_to(int descriptor, const std::filesystem::path& path) const;
 
  private:
+  void spill_if_full();
+
   std::size_t memory_limit_;
-  std::string buffer_;
+  std::vector<std::string> pieces_;  // what is not in the file yet, in order
+  bool last_piece_open_ = false;     // the last piece takes small appends
+  std::size_t in_memory_ = 0;        // their bytes
   std::FILE* file_ = nullptr;
   std::size_t size_ = 0;
 };
