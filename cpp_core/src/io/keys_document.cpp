@@ -24,9 +24,8 @@ constexpr char kDigitPairs[] =
     "8081828384858687888990919293949596979899";
 
 // A number as the keys document writes it, at `p` (room for 32 characters); returns its end.
-// Rounded to six decimals, trailing zeros cut: a microsecond and a millionth of a weight, which
-// move a key's curve by a ten-thousandth of the 0.01 tolerance at most, and finer than Blender's
-// float frames past the first minutes. In JSON whole numbers keep ".0", so that readers see the
+// Rounded to six decimals, trailing zeros cut: a microsecond and a millionth of a weight, finer
+// than Blender's float frames past frame 256, and far inside the key tolerance (docs/tracks.md). In JSON whole numbers keep ".0", so that readers see the
 // same type every time. Integer digits rather than a general double-to-text: the document holds
 // millions of numbers.
 char* put_number(char* p, double x, bool json) {

@@ -81,20 +81,22 @@ class CurveSamples {
         // change, to 10 microseconds.
         const CurvePoint &p0 = span_points_[i - 1], &p1 = span_points_[i];
         const int before = p0.regime;
-        double lo = span_times_[i - 1], hi = t;
+        double lo = span_times_[i - 1], hi = t, hi_value = p1.value;
+        auto probe = [&](double time) {
+          const CurvePoint q = curve(time);
+          if (q.regime == before) lo = time;
+          else hi = time, hi_value = q.value;
+        };
         if (p0.regime / 3 == p1.regime / 3 && p0.regime % 3 + p1.regime % 3 == 1 && std::isfinite(p0.total) && std::isfinite(p1.total) &&
             p0.total != p1.total) {
           // Only eq. 5's branch changes, where the group's total, smooth there, crosses 1: look
           // 10 microseconds around where the straight line between the two crosses first.
           const double guess = lo + (hi - lo) * (1.0 - p0.total) / (p1.total - p0.total);
-          for (const double probe : {guess - 5e-6, guess + 5e-6})
-            if (probe > lo && probe < hi) (curve(probe).regime == before ? lo : hi) = probe;
+          for (const double near : {guess - 5e-6, guess + 5e-6})
+            if (near > lo && near < hi) probe(near);
         }
-        while (hi - lo > 1e-5) {
-          const double mid = 0.5 * (lo + hi);
-          (curve(mid).regime == before ? lo : hi) = mid;
-        }
-        if (hi < t) add(hi, curve(hi).value);
+        while (hi - lo > 1e-5) probe(0.5 * (lo + hi));
+        if (hi < t) add(hi, hi_value);
       }
       add(t, span_points_[i].value);
     }
