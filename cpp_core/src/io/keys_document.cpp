@@ -363,9 +363,10 @@ KeysDocument keys_document(std::string_view utf8, const AnimationSettings& setti
   KeysDocument document(format, fps);
   // The engine's state runs from passage to passage, so passages are phonemized and animated
   // in turn here; their fits and text (most of the work) run on other threads, and join the
-  // document in order. A few passages wait at most, so memory stays that of a few passages.
+  // document in order. One passage per thread is in flight (with the one animated here, the
+  // cores stay busy: more only took memory), so memory stays that of a few passages.
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t in_flight = threads > 1 ? threads + 1 : 0;
+  const std::size_t in_flight = threads > 1 ? threads : 0;
   std::deque<std::future<KeysDocument::Part>> pending;
   std::size_t words_before = 0;
   for (std::size_t i = 0; i < passages.size(); ++i) {
