@@ -170,7 +170,11 @@ int tracks_command(int argc, char** argv) {
     text = std::string();  // its passages are done with
     widen_output_pipe();
     std::fflush(stdout);
+#ifdef _WIN32
+    document.write_to(_fileno(stdout), "standard output");
+#else
     document.write_to(::fileno(stdout), "standard output");
+#endif
     if (keys_format == rovis::KeysFormat::Json) print(stdout, "\n");
     return 0;
   }

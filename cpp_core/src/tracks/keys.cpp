@@ -64,7 +64,7 @@ class CurveSamples {
   // The span (a, b) of a curve: its check points and corners, then b itself (the point at a is
   // the previous span's last). `curve(t)` evaluates one time; `many(times, n, points)` the check
   // points at once, for curves that go faster so. Where `corners`, a change of regime between
-  // two points is bisected to the corner and checked there.
+  // two points is followed to the corner and checked there.
   template <typename Curve, typename Many>
   void add_span(double a, double b, const Curve& curve, const Many& many, bool corners) {
     const auto n = static_cast<std::size_t>(check_count(b - a));
@@ -77,8 +77,8 @@ class CurveSamples {
     for (std::size_t i = 1; i <= n + 1; ++i) {
       const double t = span_times_[i];
       if (corners && span_points_[i].regime != span_points_[i - 1].regime) {
-        // The error is largest at a corner, which the check points straddle: bisect to the
-        // change, to 10 microseconds.
+        // The error is largest at a corner, which the check points straddle: find the change to
+        // 10 microseconds, and check there.
         const CurvePoint &p0 = span_points_[i - 1], &p1 = span_points_[i];
         const int before = p0.regime;
         double lo = span_times_[i - 1], hi = t, hi_value = p1.value;
