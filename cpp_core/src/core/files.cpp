@@ -15,6 +15,7 @@
 #ifdef __linux__
 #include <sys/sendfile.h>
 #endif
+#include <sys/uio.h>
 #include <unistd.h>
 #endif
 
@@ -232,9 +233,29 @@ void Spill::spill_if_full() {
       throw Error("cannot open a temporary file in " + folder.string() + ": " + reason());
     }
   }
+  auto failed = [] { return Error("cannot write a temporary file (is the temporary folder full?): " + reason()); };
+#ifdef _WIN32
   for (const std::string& piece : pieces_)
-    if (std::fwrite(piece.data(), 1, piece.size(), file_) != piece.size())
-      throw Error("cannot write a temporary file (is the temporary folder full?): " + reason());
+    if (std::fwrite(piece.data(), 1, piece.size(), file_) != piece.size()) throw failed();
+#else
+  // All the pieces in one call where the system takes them (the FILE only reads back, after a
+  // seek, so its position follows the descriptor's).
+  std::vector<iovec> left;
+  for (std::string& piece : pieces_)
+    if (!piece.empty()) left.push_back({piece.data(), piece.size()});
+  for (std::size_t first = 0; first < left.size();) {
+    const int count = static_cast<int>(std::min<std::size_t>(left.size() - first, 16));  // POSIX's least IOV_MAX
+    ssize_t written = ::writev(::fileno(file_), left.data() + first, count);
+    if (written < 0 && errno == EINTR) continue;
+    if (written <= 0) throw failed();
+    for (auto done = static_cast<std::size_t>(written); done > 0;) {  // whole pieces written, then part of one
+      iovec& piece = left[first];
+      const std::size_t part = std::min(done, piece.iov_len);
+      piece.iov_base = static_cast<char*>(piece.iov_base) + part, piece.iov_len -= part, done -= part;
+      if (piece.iov_len == 0) ++first;
+    }
+  }
+#endif
   pieces_.clear(), last_piece_open_ = false, in_memory_ = 0;
 }
 
