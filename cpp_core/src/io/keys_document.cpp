@@ -25,9 +25,9 @@ constexpr char kDigitPairs[] =
 
 // A number as the keys document writes it, at `p` (room for 32 characters); returns its end.
 // Rounded to six decimals, trailing zeros cut: a microsecond and a millionth of a weight, finer
-// than Blender's float frames past frame 256, and far inside the key tolerance (docs/tracks.md). In JSON whole numbers keep ".0", so that readers see the
-// same type every time. Integer digits rather than a general double-to-text: the document holds
-// millions of numbers.
+// than Blender's float frames past frame 256, and far inside the key tolerance (docs/tracks.md).
+// In JSON whole numbers keep ".0", so that readers see the same type every time. Integer digits
+// rather than a general double-to-text: the document holds millions of numbers.
 char* put_number(char* p, double x, bool json) {
   if (!(std::abs(x) < 1e9)) {  // beyond any time or weight RoVis makes; and NaN
     char* end = std::to_chars(p, p + 32, x).ptr;
