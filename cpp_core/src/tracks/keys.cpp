@@ -22,9 +22,15 @@ constexpr int kMaxSplits = 64;  // splits at the worst point can be lopsided: ro
 // The fit aims inside the tolerance, so that the curve between check points keeps within it.
 constexpr double kFitMargin = 0.8;
 
-// The segment from `a` to `b` at `s` of the way (handles at the thirds: time is linear in s).
-double bezier_at(const Key& a, const Key& b, double s) {
-  const double u = 1.0 - s;
+// Two doubles at a time: GCC's and Clang's vectors, which every x86-64 and ARM64 has. The fit's
+// sums and distances (most of its work) run on them, with each lane's arithmetic the scalar one.
+using Pair = double __attribute__((vector_size(16)));
+
+// The segment from `a` to `b` at `s` of the way (handles at the thirds: time is linear in s), at
+// one s or a Pair.
+template <typename T>
+T bezier_at(const Key& a, const Key& b, T s) {
+  const T u = 1.0 - s;
   return u * u * (u * a.value + 3 * s * a.right_value) + s * s * (3 * u * b.left_value + s * b.value);
 }
 
@@ -144,32 +150,34 @@ struct SegmentFit {
   double worst_time = 0.0, worst_value = 0.0;
 };
 
+// A point's terms (or a Pair's) of the normal equations for the two inner handle heights, added to
+// `sums`: s11, s12, s22, r1, r2.
+template <typename T>
+void add_normal_terms(const Key& a, const Key& b, double per_span, T time, T value, T (&sums)[5]) {
+  const T s = (time - a.time) * per_span, u = 1.0 - s;
+  const T b1 = 3 * u * u * s, b2 = 3 * u * s * s;
+  const T rest = value - u * u * u * a.value - s * s * s * b.value;
+  sums[0] += b1 * b1, sums[1] += b1 * b2, sums[2] += b2 * b2, sums[3] += b1 * rest, sums[4] += b2 * rest;
+}
+
 // Fits the Bezier from `a` to `b` to the curve's points between them: least squares on the two
 // inner handle heights. With fewer than two points (two neighbouring check points, after a
 // split) the segment is the straight line, as the curve is between such close points.
 SegmentFit fit_segment(Key& a, Key& b, const CurveSamples& curve, double give_up_above = std::numeric_limits<double>::infinity()) {
   const auto [first, last] = curve.inside(a.time, b.time);
   const double span = b.time - a.time, per_span = span > 0.0 ? 1.0 / span : 0.0;
-  // The normal equations' sums, two points at a time (most of a fit's work): GCC's and Clang's
-  // vectors of two doubles, which every x86-64 and ARM64 has.
-  using Pair = double __attribute__((vector_size(16)));
-  Pair s11v{}, s12v{}, s22v{}, r1v{}, r2v{};
+  auto pair_at = [](const double* from) {
+    Pair p;
+    std::memcpy(&p, from, sizeof p);
+    return p;
+  };
+  Pair pair_sums[5]{};  // two points at a time, then the lanes added
   std::size_t next = first;
-  for (; next + 2 <= last; next += 2) {
-    Pair t, y;
-    std::memcpy(&t, curve.times() + next, sizeof t), std::memcpy(&y, curve.values() + next, sizeof y);
-    const Pair s = (t - a.time) * per_span, u = 1.0 - s;
-    const Pair b1 = 3 * u * u * s, b2 = 3 * u * s * s;
-    const Pair rest = y - u * u * u * a.value - s * s * s * b.value;
-    s11v += b1 * b1, s12v += b1 * b2, s22v += b2 * b2, r1v += b1 * rest, r2v += b2 * rest;
-  }
-  double s11 = s11v[0] + s11v[1], s12 = s12v[0] + s12v[1], s22 = s22v[0] + s22v[1], r1 = r1v[0] + r1v[1], r2 = r2v[0] + r2v[1];
-  if (next < last) {  // an odd point left
-    const double s = (curve.time(next) - a.time) * per_span, u = 1.0 - s;
-    const double b1 = 3 * u * u * s, b2 = 3 * u * s * s;
-    const double rest = curve.value(next) - u * u * u * a.value - s * s * s * b.value;
-    s11 += b1 * b1, s12 += b1 * b2, s22 += b2 * b2, r1 += b1 * rest, r2 += b2 * rest;
-  }
+  for (; next + 2 <= last; next += 2) add_normal_terms(a, b, per_span, pair_at(curve.times() + next), pair_at(curve.values() + next), pair_sums);
+  double sums[5];
+  for (int k = 0; k < 5; ++k) sums[k] = pair_sums[k][0] + pair_sums[k][1];
+  if (next < last) add_normal_terms(a, b, per_span, curve.time(next), curve.value(next), sums);  // an odd point left
+  const auto [s11, s12, s22, r1, r2] = sums;
   const double det = s11 * s22 - s12 * s12;
   if (last - first >= 2 && det > 0.0) {
     set_flat_handles(a, b);
@@ -179,7 +187,7 @@ SegmentFit fit_segment(Key& a, Key& b, const CurveSamples& curve, double give_up
     set_flat_handles(a, b, (b.value - a.value) * per_span, (b.value - a.value) * per_span);
   }
   SegmentFit fit;
-  // The distances, also two points at a time (bezier_at's formula), compared in order.
+  // The distances, also two points at a time, compared in order.
   auto failed = [&](std::size_t i, double keyed) {
     if (const double error = std::abs(keyed - curve.value(i)); error > fit.worst) {
       fit.worst = error, fit.worst_time = curve.time(i), fit.worst_value = curve.value(i);
@@ -188,10 +196,7 @@ SegmentFit fit_segment(Key& a, Key& b, const CurveSamples& curve, double give_up
     return false;
   };
   for (next = first; next + 2 <= last; next += 2) {
-    Pair t;
-    std::memcpy(&t, curve.times() + next, sizeof t);
-    const Pair s = (t - a.time) * per_span, u = 1.0 - s;
-    const Pair keyed = u * u * (u * a.value + 3 * s * a.right_value) + s * s * (3 * u * b.left_value + s * b.value);
+    const Pair keyed = bezier_at(a, b, (pair_at(curve.times() + next) - a.time) * per_span);
     if (failed(next, keyed[0]) || failed(next + 1, keyed[1])) return fit;
   }
   if (next < last) failed(next, bezier_at(a, b, (curve.time(next) - a.time) * per_span));
@@ -530,7 +535,8 @@ KeySet fit_keys(const Tracks& tracks, double tolerance, KeyRange range) {
         for (std::size_t j = 0; j < n; ++j) points[j] = normalized(raw[j], total[j], kept[j], winner[j]);
       };
 
-      // The same at one time (the corner bisection's many calls), without the per-time vectors.
+      // The same at one time, for the corner search's many calls: written apart, since
+      // curve_at_many's loop over scratch, called with one time, costs 8 % more in all.
       auto curve = [&](double t) -> CurvePoint {
         if (cohen_massaro) return {tracks.cohen_massaro_share(c, Seconds{t}), tracks.dominance_centres_before(Seconds{t})};
         double sum = 0.0, sum_kept = 0.0, own = 0.0;
