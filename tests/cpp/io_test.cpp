@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <iterator>
@@ -20,6 +21,12 @@
 
 namespace rovis {
 namespace {
+
+// A key's six numbers in the order the documents write them, as made and as read from JSON.
+std::array<double, 6> key_numbers(const Key& k) { return {k.time, k.value, k.left_time, k.left_value, k.right_time, k.right_value}; }
+std::array<nlohmann::json, 6> json_key_numbers(const nlohmann::json& w) {
+  return {w["time"], w["value"], w["left"][0], w["left"][1], w["right"][0], w["right"][1]};
+}
 
 TEST(TracksToJson, WritesOneArrayPerChannel) {
   const std::vector<Track> tracks{{"viseme.a", {{Seconds{0}, Seconds{0.1}, Seconds{0.2}, Seconds{0.3}, 1.0, 1.0, 1.0}}}};
@@ -85,7 +92,7 @@ TEST(AnimationExport, KeysCsvHasOneRowPerKeyInSeconds) {
       std::string name;
       std::getline(fields, name, ',');
       EXPECT_EQ(name, t.channels[ck.channel].name);
-      for (const double expected : {k.time, k.value, k.left_time, k.left_value, k.right_time, k.right_value}) {
+      for (const double expected : key_numbers(k)) {
         std::string field;
         std::getline(fields, field, ',');
         EXPECT_NEAR(std::stod(field), expected, 5e-7 + 1e-12) << lines[row - 1];  // six decimals
@@ -301,12 +308,11 @@ TEST(Passages, KeysReadBackWithinHalfAMillionth) {
     const auto& written = doc["channels"][ck.channel]["keys"];
     ASSERT_EQ(written.size(), ck.keys.size()) << t.channels[ck.channel].name;
     for (std::size_t k = 0; k < ck.keys.size(); ++k, ++compared) {
-      const Key& key = ck.keys[k];
-      const auto& w = written[k];
-      for (const auto& [read, made] : {std::pair{w["time"], key.time}, {w["value"], key.value}, {w["left"][0], key.left_time},
-                                       {w["left"][1], key.left_value}, {w["right"][0], key.right_time}, {w["right"][1], key.right_value}}) {
-        ASSERT_TRUE(read.is_number_float()) << "every number has a decimal point";
-        EXPECT_NEAR(read.get<double>(), made, 5e-7 + 1e-12);
+      const auto made = key_numbers(ck.keys[k]);
+      const auto read = json_key_numbers(written[k]);
+      for (std::size_t f = 0; f < made.size(); ++f) {
+        ASSERT_TRUE(read[f].is_number_float()) << "every number has a decimal point";
+        EXPECT_NEAR(read[f].get<double>(), made[f], 5e-7 + 1e-12);
       }
     }
   }
@@ -338,16 +344,15 @@ TEST(Passages, LateKeysReadBackWithinHalfAMillionth) {
       const auto& written = doc["channels"][ck.channel]["keys"];
       ASSERT_EQ(written.size(), ck.keys.size());
       for (std::size_t n = 0; n < ck.keys.size(); ++n, ++row) {
-        const Key& key = ck.keys[n];
-        const auto& w = written[n];
+        const auto made = key_numbers(ck.keys[n]);
+        const auto read = json_key_numbers(written[n]);
         std::istringstream fields(lines.at(row));
         std::string field;
         std::getline(fields, field, ',');
-        for (const auto& [read, made] : {std::pair{w["time"], key.time}, {w["value"], key.value}, {w["left"][0], key.left_time},
-                                         {w["left"][1], key.left_value}, {w["right"][0], key.right_time}, {w["right"][1], key.right_value}}) {
-          EXPECT_NEAR(read.get<double>(), made, 5e-7 + 1e-9 * std::abs(made)) << offset;
+        for (std::size_t f = 0; f < made.size(); ++f) {
+          EXPECT_NEAR(read[f].get<double>(), made[f], 5e-7 + 1e-9 * std::abs(made[f])) << offset;
           std::getline(fields, field, ',');
-          EXPECT_NEAR(std::stod(field), made, 5e-7 + 1e-9 * std::abs(made)) << lines.at(row);
+          EXPECT_NEAR(std::stod(field), made[f], 5e-7 + 1e-9 * std::abs(made[f])) << lines.at(row);
         }
       }
     }
